@@ -220,6 +220,20 @@ impl Fmu {
         *unsafe { self.library.get::<T>(name.as_bytes()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
     }
 
+    /// The GUID / instantiation token written in the FMU's modelDescription.xml.
+    pub fn token(&self) -> String {
+        let key = if self.version == Version::Fmi2 {
+            "guid=\""
+        } else {
+            "instantiationToken=\""
+        };
+        self.xml
+            .split_once(key)
+            .and_then(|(_, rest)| rest.split_once('"'))
+            .map(|(token, _)| token.to_owned())
+            .unwrap_or_default()
+    }
+
     /// Value reference of a variable by name.
     pub fn vr(&self, name: &str) -> u32 {
         self.spec
@@ -368,6 +382,11 @@ impl Instance<'_> {
             let f: fmi2::types::fmi2ComponentOnlyTYPE = self.fmu.symbol(&format!("{prefix}{name}"));
             f(self.handle)
         }
+    }
+
+    /// Returns to the state after instantiation.
+    pub fn reset(&self) -> Status {
+        self.simple("Reset")
     }
 
     /// Exits initialisation mode.

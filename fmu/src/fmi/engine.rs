@@ -37,10 +37,10 @@ pub trait Engine: Any {
     fn snapshot(&self) -> Box<dyn Engine>;
     /// Replaces this engine's contents by a snapshot of the same model.
     fn restore(&mut self, from: &dyn Engine) -> Result<(), String>;
-    /// The engine as bytes: magic, format version, token, payload.
-    fn to_bytes(&self) -> Vec<u8>;
-    /// An engine of the same model from bytes written by [`Engine::to_bytes`].
-    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Engine>, String>;
+    /// The engine as bytes: magic, format version, the caller's tag byte, token, payload.
+    fn encode(&self, tag: u8) -> Vec<u8>;
+    /// An engine of the same model, and the tag, from bytes written by [`Engine::encode`].
+    fn decode(&self, bytes: &[u8]) -> Result<(Box<dyn Engine>, u8), String>;
     /// For downcasting in `restore`.
     fn as_any(&self) -> &dyn Any;
 }
@@ -196,11 +196,12 @@ impl<M: Model> Engine for Core<M> {
         Ok(())
     }
 
-    fn to_bytes(&self) -> Vec<u8> {
+    fn encode(&self, tag: u8) -> Vec<u8> {
         let token = M::spec().token();
         let mut bytes = Vec::new();
         bytes.extend_from_slice(STATE_MAGIC);
         bytes.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+        bytes.push(tag);
         bytes.extend_from_slice(&(token.len() as u32).to_le_bytes());
         bytes.extend_from_slice(token.as_bytes());
         // Serialising plain data to JSON cannot fail.
@@ -208,7 +209,7 @@ impl<M: Model> Engine for Core<M> {
         bytes
     }
 
-    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Engine>, String> {
+    fn decode(&self, bytes: &[u8]) -> Result<(Box<dyn Engine>, u8), String> {
         let spec = M::spec();
         let rest = bytes
             .strip_prefix(STATE_MAGIC.as_slice())
@@ -226,9 +227,11 @@ impl<M: Model> Engine for Core<M> {
                 "the serialised FMU state has format version {version}; this FMU reads version {STATE_FORMAT_VERSION}"
             ));
         }
-        let len = word(&rest[4..])? as usize;
+        let tag = *rest.get(4).ok_or("the serialised FMU state is truncated")?;
+        let rest = &rest[5..];
+        let len = word(rest)? as usize;
         let token = rest
-            .get(8..8 + len)
+            .get(4..4 + len)
             .ok_or("the serialised FMU state is truncated")?;
         if token != spec.token().as_bytes() {
             return Err(format!(
@@ -238,12 +241,12 @@ impl<M: Model> Engine for Core<M> {
                 spec.token()
             ));
         }
-        let core: Core<M> = serde_json::from_slice(&rest[8 + len..])
+        let core: Core<M> = serde_json::from_slice(&rest[4 + len..])
             .map_err(|e| format!("the serialised FMU state is damaged: {e}"))?;
         if core.values.len() != spec.variables.len() {
             return Err("the serialised FMU state has the wrong number of variables".into());
         }
-        Ok(Box::new(core))
+        Ok((Box::new(core), tag))
     }
 
     fn as_any(&self) -> &dyn Any {

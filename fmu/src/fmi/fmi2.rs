@@ -382,12 +382,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
             ));
         };
         let instance = Instance::new(name, "fmi2", engine, logger, loggingOn != FMI2_FALSE);
-        if let Some(location) = resources {
-            if !location.starts_with("file:") {
-                instance.log(Status::Warning, "logStatusWarning", &format!(
+        if let Some(location) = resources
+            && !location.starts_with("file:")
+        {
+            instance.log(Status::Warning, "logStatusWarning", &format!(
                     "fmi2Instantiate: fmuResourceLocation `{location}` is not a file: URI (ignored: this FMU needs no resources)"
                 ));
-            }
         }
         into_handle(instance)
     })

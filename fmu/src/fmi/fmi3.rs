@@ -535,12 +535,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             );
         };
         let instance = Instance::new(name, "fmi3", engine, logger, loggingOn);
-        if let Some(path) = resources {
-            if path.starts_with("file:") {
-                instance.log(Status::Warning, "logStatusWarning", &format!(
+        if let Some(path) = resources
+            && path.starts_with("file:")
+        {
+            instance.log(Status::Warning, "logStatusWarning", &format!(
                     "{F}: resourcePath `{path}` is a URI; FMI 3 passes a plain path (ignored: this FMU needs no resources)"
                 ));
-            }
         }
         into_handle(instance)
     })

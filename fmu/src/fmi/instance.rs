@@ -254,13 +254,13 @@ impl Instance {
         if !start.is_finite() {
             return self.fail(function, &format!("startTime = {start} must be finite"));
         }
-        if let Some(stop) = stop {
-            if !stop.is_finite() || stop < start {
-                return self.fail(
-                    function,
-                    &format!("stopTime = {stop} must be finite and >= startTime = {start}"),
-                );
-            }
+        if let Some(stop) = stop
+            && (!stop.is_finite() || stop < start)
+        {
+            return self.fail(
+                function,
+                &format!("stopTime = {stop} must be finite and >= startTime = {start}"),
+            );
         }
         self.engine.setup(start, stop);
         Status::Ok
@@ -277,10 +277,11 @@ impl Instance {
 
     /// Builds the model if parameters changed, so that outputs are current.
     fn ensure_built(&mut self, function: &str) -> Result<(), Status> {
-        if self.mode == InitializationMode && self.engine.needs_build() {
-            if let Err(reason) = self.engine.build() {
-                return Err(self.fail(function, &reason));
-            }
+        if self.mode == InitializationMode
+            && self.engine.needs_build()
+            && let Err(reason) = self.engine.build()
+        {
+            return Err(self.fail(function, &reason));
         }
         Ok(())
     }
@@ -398,15 +399,15 @@ impl Instance {
         if !value.is_finite() {
             return Some(format!("value {value} for `{name}` is not finite"));
         }
-        if let Some(min) = v.min {
-            if value < min {
-                return Some(format!("value {value} for `{name}` is below its min {min}"));
-            }
+        if let Some(min) = v.min
+            && value < min
+        {
+            return Some(format!("value {value} for `{name}` is below its min {min}"));
         }
-        if let Some(max) = v.max {
-            if value > max {
-                return Some(format!("value {value} for `{name}` is above its max {max}"));
-            }
+        if let Some(max) = v.max
+            && value > max
+        {
+            return Some(format!("value {value} for `{name}` is above its max {max}"));
         }
         None
     }
@@ -464,13 +465,13 @@ impl Instance {
                 &format!("currentCommunicationPoint = {t} does not match the FMU's time {now}"),
             );
         }
-        if let (_, Some(stop)) = self.engine.experiment() {
-            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
-                return self.fail(
-                    "DoStep",
-                    &format!("step to {} passes the stop time {stop}", t + h),
-                );
-            }
+        if let (_, Some(stop)) = self.engine.experiment()
+            && t + h > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return self.fail(
+                "DoStep",
+                &format!("step to {} passes the stop time {stop}", t + h),
+            );
         }
         let mut events = Vec::new();
         if let Err(reason) = self.engine.do_step(t, h, &mut events) {
@@ -518,22 +519,16 @@ impl Instance {
         Status::Ok
     }
 
-    /// Serialises a saved state: the state-machine state, then the engine's bytes.
+    /// Serialises a saved state, the state-machine state in the header's tag byte.
     pub fn serialize(&mut self, snapshot: &Snapshot) -> Result<Vec<u8>, Status> {
         self.check("SerializeFMUState", allowed::ANY_BUT_FATAL)?;
         self.check_snapshot("SerializeFMUState", snapshot)?;
-        let mode = snapshot.mode as u8;
-        let mut bytes = snapshot.engine.to_bytes();
-        bytes.push(mode);
-        Ok(bytes)
+        Ok(snapshot.engine.encode(snapshot.mode as u8))
     }
 
     /// Rebuilds a saved state from bytes written by [`Instance::serialize`].
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<Snapshot>, Status> {
         self.check("DeserializeFMUState", allowed::ANY_BUT_FATAL)?;
-        let Some((&mode, body)) = bytes.split_last() else {
-            return Err(self.fail("DeserializeFMUState", "the serialised FMU state is empty"));
-        };
         let modes = [
             Instantiated,
             InitializationMode,
@@ -541,20 +536,22 @@ impl Instance {
             Terminated,
             ErrorMode,
         ];
-        let Some(&mode) = modes.get(mode as usize) else {
-            return Err(self.fail(
-                "DeserializeFMUState",
-                "the serialised FMU state has an invalid state-machine state",
-            ));
-        };
-        match self.engine.from_bytes(body) {
-            Ok(engine) => Ok(Box::new(Snapshot {
-                magic: STATE_MAGIC,
-                mode,
-                engine,
-            })),
-            Err(reason) => Err(self.fail("DeserializeFMUState", &reason)),
-        }
+        let decoded =
+            self.engine
+                .decode(bytes)
+                .and_then(|(engine, tag)| match modes.get(tag as usize) {
+                    Some(&mode) => Ok(Snapshot {
+                        magic: STATE_MAGIC,
+                        mode,
+                        engine,
+                    }),
+                    None => Err(format!(
+                        "the serialised FMU state has an invalid state-machine state {tag}"
+                    )),
+                });
+        decoded
+            .map(Box::new)
+            .map_err(|reason| self.fail("DeserializeFMUState", &reason))
     }
 
     /// Logs an unexpected panic and makes the instance unusable.
@@ -641,4 +638,76 @@ pub fn with_instance(
 /// Runs a function that has no instance (version queries, instantiate) under a panic guard.
 pub fn guarded<R>(fallback: R, body: impl FnOnce() -> R) -> R {
     catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::engine::Core;
+    use crate::models::AirMotor;
+
+    fn handle() -> *mut c_void {
+        into_handle(Instance::new(
+            "t",
+            "fmi2",
+            Box::new(Core::<AirMotor>::new()),
+            Logger::None,
+            false,
+        ))
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_then_only_errors() {
+        let h = handle();
+        let status = with_instance(h, "DoStep", |_| panic!("boom"));
+        assert_eq!(status, Status::Fatal.code());
+        let after = with_instance(h, "EnterInitializationMode", Instance::enter_initialization);
+        assert_eq!(after, Status::Error.code());
+        let reset = with_instance(h, "Reset", Instance::reset);
+        assert_eq!(reset, Status::Error.code());
+        free_handle(h);
+    }
+
+    #[test]
+    fn a_stale_handle_is_refused() {
+        let h = handle();
+        // SAFETY: a live handle from `into_handle`.
+        let inst = unsafe { &mut *h.cast::<Instance>() };
+        inst.magic = 0;
+        assert_eq!(
+            with_instance(h, "Reset", Instance::reset),
+            Status::Error.code()
+        );
+        inst.magic = INSTANCE_MAGIC;
+        free_handle(h);
+    }
+
+    #[test]
+    fn the_state_machine_follows_the_standard() {
+        let mut inst = Instance::new(
+            "t",
+            "fmi3",
+            Box::new(Core::<AirMotor>::new()),
+            Logger::None,
+            false,
+        );
+        assert_eq!(inst.exit_initialization(), Status::Error);
+        assert_eq!(
+            inst.mode(),
+            Mode::Instantiated,
+            "a refused call changes nothing"
+        );
+        assert_eq!(
+            inst.setup("EnterInitializationMode", 0.0, Some(1.0)),
+            Status::Ok
+        );
+        assert_eq!(inst.enter_initialization(), Status::Ok);
+        assert_eq!(inst.exit_initialization(), Status::Ok);
+        assert_eq!(inst.mode(), Mode::StepMode);
+        assert_eq!(inst.do_step(0.0, 0.5), Status::Ok);
+        assert_eq!(inst.do_step(0.5, 0.6), Status::Error, "past the stop time");
+        assert_eq!(inst.mode(), Mode::Error);
+        assert_eq!(inst.reset(), Status::Ok);
+        assert_eq!(inst.mode(), Mode::Instantiated);
+    }
 }

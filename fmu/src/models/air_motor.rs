@@ -22,7 +22,9 @@ const SPEED: usize = 4;
 const ADC_SPEED: usize = 5;
 const F2V_VOLTAGE: usize = 6;
 const CHAMBER_PRESSURE: usize = 7;
-const FIRST_PARAMETER: usize = 8;
+const VALVE_PRESSURE: usize = 8;
+const MOTOR_TORQUE: usize = 9;
+const FIRST_PARAMETER: usize = 10;
 
 fn build_spec() -> ModelSpec {
     let mut vars = vec![
@@ -50,6 +52,12 @@ fn build_spec() -> ModelSpec {
         Variable::output("chamber_pressure")
             .describe("Pressure in the driving chamber (gauge)")
             .unit("bar"),
+        Variable::output("valve_pressure")
+            .describe("Pressure the valve regulates to, after its lag (gauge)")
+            .unit("bar"),
+        Variable::output("motor_torque")
+            .describe("Torque of the air on the shaft, signed")
+            .unit("N.m"),
     ];
     vars.extend(PlantParams::variables(""));
     let units = units_for(&vars);
@@ -100,6 +108,8 @@ impl Model for AirMotor {
         values[ADC_SPEED] = out.adc_speed;
         values[F2V_VOLTAGE] = out.f2v_voltage;
         values[CHAMBER_PRESSURE] = out.chamber_pressure;
+        values[VALVE_PRESSURE] = out.valve_pressure;
+        values[MOTOR_TORQUE] = out.motor_torque;
     }
 }
 
@@ -128,6 +138,8 @@ mod tests {
             (ADC_SPEED, "adc_speed"),
             (F2V_VOLTAGE, "f2v_voltage"),
             (CHAMBER_PRESSURE, "chamber_pressure"),
+            (VALVE_PRESSURE, "valve_pressure"),
+            (MOTOR_TORQUE, "motor_torque"),
         ] {
             assert_eq!(vr(spec, name), pos);
         }

@@ -4,7 +4,7 @@ use super::Model;
 use super::air_motor::event_message;
 use super::units::{log_categories, units_for};
 use crate::control::controller::ControllerParams;
-use crate::control::servo::Servo;
+use crate::control::servo::{Servo, ServoParams};
 use crate::params::ParamSet;
 use crate::physics::plant::PlantParams;
 use model_description::{DefaultExperiment, ModelSpec, ScalarType, Variable};
@@ -25,6 +25,8 @@ const REGION: usize = 5;
 const ADC_SPEED: usize = 6;
 const CHAMBER_PRESSURE: usize = 7;
 const FIRST_PARAMETER: usize = 8;
+const FIRST_PLANT: usize = FIRST_PARAMETER + ServoParams::INFO.len();
+const FIRST_CONTROLLER: usize = FIRST_PLANT + PlantParams::INFO.len();
 
 /// Prefix of the plant's parameters.
 const PLANT: &str = "plant.";
@@ -56,6 +58,7 @@ fn build_spec() -> ModelSpec {
             .describe("Pressure in the driving chamber (gauge)")
             .unit("bar"),
     ];
+    vars.extend(ServoParams::variables(""));
     vars.extend(PlantParams::variables(PLANT));
     vars.extend(ControllerParams::variables(CONTROLLER));
     let units = units_for(&vars);
@@ -81,11 +84,11 @@ impl Model for AirMotorServo {
     }
 
     fn new(values: &[f64]) -> Result<Self, String> {
-        let plant = PlantParams::from_values(&values[FIRST_PARAMETER..]);
-        let controller =
-            ControllerParams::from_values(&values[FIRST_PARAMETER + PlantParams::INFO.len()..]);
+        let servo = ServoParams::from_values(&values[FIRST_PARAMETER..]);
+        let plant = PlantParams::from_values(&values[FIRST_PLANT..]);
+        let controller = ControllerParams::from_values(&values[FIRST_CONTROLLER..]);
         Ok(AirMotorServo {
-            servo: Servo::new(&plant, &controller)?,
+            servo: Servo::with_params(&plant, &controller, &servo)?,
         })
     }
 
@@ -132,18 +135,23 @@ mod tests {
         ] {
             assert_eq!(vr(spec, name), pos);
         }
-        let first_controller = FIRST_PARAMETER + PlantParams::INFO.len();
         assert_eq!(
             spec.variables[FIRST_PARAMETER].name,
+            ServoParams::INFO[0].name
+        );
+        let first_plant = &spec.variables[FIRST_PLANT].name;
+        assert_eq!(
+            *first_plant,
             format!("{PLANT}{}", PlantParams::INFO[0].name)
         );
+        let first_controller = &spec.variables[FIRST_CONTROLLER].name;
         assert_eq!(
-            spec.variables[first_controller].name,
+            *first_controller,
             format!("{CONTROLLER}{}", ControllerParams::INFO[0].name)
         );
         assert_eq!(
             spec.variables.len(),
-            first_controller + ControllerParams::INFO.len()
+            FIRST_CONTROLLER + ControllerParams::INFO.len()
         );
     }
 }

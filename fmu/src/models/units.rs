@@ -38,7 +38,7 @@ fn unit(name: &str) -> Unit {
             Unit::new(name, base(-1, 4, 1, 0, 0, 1.0)).display("dm3/(s.bar)", 1.0e8, 0.0)
         }
         "V/(rev/min)" => Unit::new(name, base(1, 2, -2, -1, -1, 1.0 / rpm)),
-        "K" => Unit::new(name, None),
+        "rev/min/s" => Unit::new(name, base(0, 0, -2, 0, 1, rpm)).display("rad/s2", rpm, 0.0),
         _ => Unit::new(name, None),
     }
 }
@@ -47,10 +47,10 @@ fn unit(name: &str) -> Unit {
 pub fn units_for(variables: &[Variable]) -> Vec<Unit> {
     let mut names: Vec<&str> = Vec::new();
     for v in variables {
-        if let Some(u) = v.unit.as_deref() {
-            if !names.contains(&u) {
-                names.push(u);
-            }
+        if let Some(u) = v.unit.as_deref()
+            && !names.contains(&u)
+        {
+            names.push(u);
         }
     }
     names.into_iter().map(unit).collect()

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AirMotorServo" guid="{00717453-5953-cfd6-6cfe-06b732d5f2fd}" description="Air motor with its gain-scheduled speed controller in closed loop" version="0.1.0" generationTool="airmotor" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AirMotorServo" guid="{4730108b-f177-5e01-fc51-f1a9fa01b46a}" description="Air motor with its gain-scheduled speed controller in closed loop" version="0.1.0" generationTool="airmotor" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AirMotorServo" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -23,13 +23,9 @@
       <DisplayUnit name="kPa" factor="100.0"/>
       <DisplayUnit name="psi" factor="14.503773773020923"/>
     </Unit>
-    <Unit name="counts">
-    </Unit>
     <Unit name="m3/(s.Pa)">
       <BaseUnit kg="-1" m="4" s="1"/>
       <DisplayUnit name="dm3/(s.bar)" factor="100000000.0"/>
-    </Unit>
-    <Unit name="1">
     </Unit>
     <Unit name="m3">
       <BaseUnit m="3"/>
@@ -52,7 +48,15 @@
     <Unit name="V/(rev/min)">
       <BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1" factor="9.549296585513721"/>
     </Unit>
-    <Unit name="1/V">
+    <Unit name="count/V">
+    </Unit>
+    <Unit name="count/(rev/min)">
+    </Unit>
+    <Unit name="count/(rev/min.s)">
+    </Unit>
+    <Unit name="rev/min/s">
+      <BaseUnit s="-2" rad="1" factor="0.10471975511965977"/>
+      <DisplayUnit name="rad/s2" factor="0.10471975511965977"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -97,176 +101,340 @@
       <Real unit="bar"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="plant.internal_step" valueReference="8" description="Internal integration step." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" max="0.01" start="0.001"/>
+    <ScalarVariable name="supply_pressure" valueReference="8" description="Supply pressure feeding the valve (gauge)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="4.5"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="plant.dac_limit" valueReference="9" description="Largest DAC command magnitude (12-bit converter)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="1.0" max="1000000.0" start="4095.0"/>
+    <ScalarVariable name="plant.internal_step" valueReference="9" description="Internal integration step." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="0.01" start="0.001"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="plant.valve_play" valueReference="10" description="Width of the valve&apos;s play (backlash) on the command magnitude." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="1000.0" start="10.0"/>
+    <ScalarVariable name="plant.dac_limit" valueReference="10" description="Largest DAC command magnitude (12-bit converter)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="1.0" max="1000000.0" start="4095.0"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="plant.dead_band" valueReference="11" description="Command magnitude up to which the valve gives no pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="700.0"/>
+    <ScalarVariable name="plant.valve_play" valueReference="11" description="Width of the valve&apos;s play (backlash) on the command magnitude." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="plant.valve_x1" valueReference="12" description="Valve characteristic, point 1: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="745.0"/>
+    <ScalarVariable name="plant.dead_band" valueReference="12" description="Command magnitude up to which the valve gives no pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="700.0"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="plant.valve_x2" valueReference="13" description="Valve characteristic, point 2: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="780.0"/>
+    <ScalarVariable name="plant.valve_x1" valueReference="13" description="Valve characteristic, point 1: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="745.0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="plant.valve_x3" valueReference="14" description="Valve characteristic, point 3: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="830.0"/>
+    <ScalarVariable name="plant.valve_x2" valueReference="14" description="Valve characteristic, point 2: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="780.0"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="plant.valve_x4" valueReference="15" description="Valve characteristic, point 4: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="885.0"/>
+    <ScalarVariable name="plant.valve_x3" valueReference="15" description="Valve characteristic, point 3: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="830.0"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="plant.valve_x5" valueReference="16" description="Valve characteristic, point 5: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="995.0"/>
+    <ScalarVariable name="plant.valve_x4" valueReference="16" description="Valve characteristic, point 4: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="885.0"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="plant.valve_x6" valueReference="17" description="Valve characteristic, point 6: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="1095.0"/>
+    <ScalarVariable name="plant.valve_x5" valueReference="17" description="Valve characteristic, point 5: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="995.0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="plant.valve_x7" valueReference="18" description="Valve characteristic, point 7: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="1295.0"/>
+    <ScalarVariable name="plant.valve_x6" valueReference="18" description="Valve characteristic, point 6: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1095.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="plant.valve_x8" valueReference="19" description="Valve characteristic, point 8: command (flat beyond)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="counts" min="0.0" max="4095.0" start="1500.0"/>
+    <ScalarVariable name="plant.valve_x7" valueReference="19" description="Valve characteristic, point 7: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1295.0"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="plant.valve_p1" valueReference="20" description="Valve characteristic, point 1: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="0.7322"/>
+    <ScalarVariable name="plant.valve_x8" valueReference="20" description="Valve characteristic, point 8: command (flat beyond)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1500.0"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="plant.valve_p2" valueReference="21" description="Valve characteristic, point 2: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="1.0931"/>
+    <ScalarVariable name="plant.valve_p1" valueReference="21" description="Valve characteristic, point 1: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="0.7322"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="plant.valve_p3" valueReference="22" description="Valve characteristic, point 3: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="1.521"/>
+    <ScalarVariable name="plant.valve_p2" valueReference="22" description="Valve characteristic, point 2: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="1.0931"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="plant.valve_p4" valueReference="23" description="Valve characteristic, point 4: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="1.8526"/>
+    <ScalarVariable name="plant.valve_p3" valueReference="23" description="Valve characteristic, point 3: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="1.521"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="plant.valve_p5" valueReference="24" description="Valve characteristic, point 5: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="2.3291"/>
+    <ScalarVariable name="plant.valve_p4" valueReference="24" description="Valve characteristic, point 4: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="1.8526"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="plant.valve_p6" valueReference="25" description="Valve characteristic, point 6: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="2.8429"/>
+    <ScalarVariable name="plant.valve_p5" valueReference="25" description="Valve characteristic, point 5: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="2.3291"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="plant.valve_p7" valueReference="26" description="Valve characteristic, point 7: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="4.0658"/>
+    <ScalarVariable name="plant.valve_p6" valueReference="26" description="Valve characteristic, point 6: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="2.8429"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="plant.valve_p8" valueReference="27" description="Valve characteristic, point 8: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="100.0" start="4.4051"/>
+    <ScalarVariable name="plant.valve_p7" valueReference="27" description="Valve characteristic, point 7: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="4.0658"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="plant.valve_time_constant" valueReference="28" description="Time constant of the valve&apos;s pressure response." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="10.0" start="0.06"/>
+    <ScalarVariable name="plant.valve_p8" valueReference="28" description="Valve characteristic, point 8: static gauge pressure." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="100.0" start="4.4051"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="plant.dead_time" valueReference="29" description="H-bridge dead time on a direction change, both ports venting." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="0.02"/>
+    <ScalarVariable name="plant.valve_time_constant" valueReference="29" description="Time constant of the valve&apos;s pressure response." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.06"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="plant.valve_conductance" valueReference="30" description="ISO 6358 sonic conductance of the valve to port path." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/(s.Pa)" min="0.0" max="1e-5" start="6e-9"/>
+    <ScalarVariable name="plant.dead_time" valueReference="30" description="H-bridge dead time on a direction change, both ports venting." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="plant.exhaust_conductance" valueReference="31" description="ISO 6358 sonic conductance of the port to exhaust path." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/(s.Pa)" min="0.0" max="1e-5" start="1.6e-8"/>
+    <ScalarVariable name="plant.valve_conductance" valueReference="31" description="ISO 6358 sonic conductance of the valve to port path." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/(s.Pa)" min="0.0" max="1e-5" start="6e-9"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="plant.critical_ratio" valueReference="32" description="ISO 6358 critical pressure ratio of both flow paths." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1.0" start="0.3"/>
+    <ScalarVariable name="plant.exhaust_conductance" valueReference="32" description="ISO 6358 sonic conductance of the port to exhaust path." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/(s.Pa)" min="0.0" max="1e-5" start="1.6e-8"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="plant.laminar_ratio" valueReference="33" description="Pressure ratio above which the flow is linearised (laminar) for stable integration." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1.0" start="0.995"/>
+    <ScalarVariable name="plant.critical_ratio" valueReference="33" description="ISO 6358 critical pressure ratio of both flow paths." causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="plant.ambient_pressure" valueReference="34" description="Ambient (exhaust) pressure, absolute." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="bar" min="0.0" max="10.0" start="1.01325"/>
+    <ScalarVariable name="plant.laminar_ratio" valueReference="34" description="Pressure ratio above which the flow is linearised (laminar) for stable integration." causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.995"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="plant.chamber_volume" valueReference="35" description="Volume of each motor port chamber with its manifold and hose." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="0.0" max="1.0" start="5e-5"/>
+    <ScalarVariable name="plant.ambient_pressure" valueReference="35" description="Ambient (exhaust) pressure, absolute." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="bar" min="0.0" max="10.0" start="1.01325"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="plant.displacement" valueReference="36" description="Motor displacement (torque per pressure difference)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3/rad" min="0.0" max="1.0" start="5e-6"/>
+    <ScalarVariable name="plant.chamber_volume" valueReference="36" description="Volume of each motor port chamber with its manifold and hose." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0.0" max="1.0" start="5e-5"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="plant.inertia" valueReference="37" description="Rotor inertia including the load." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0.0" max="100.0" start="0.006"/>
+    <ScalarVariable name="plant.displacement" valueReference="37" description="Motor displacement (torque per pressure difference)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3/rad" min="0.0" max="1.0" start="5e-6"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="plant.coulomb_torque" valueReference="38" description="Coulomb (kinetic) friction torque." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" max="100.0" start="0.25"/>
+    <ScalarVariable name="plant.inertia" valueReference="38" description="Rotor inertia including the load." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" max="100.0" start="0.006"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="plant.breakaway_torque" valueReference="39" description="Breakaway (static) friction torque, at least the Coulomb torque." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" max="100.0" start="0.35"/>
+    <ScalarVariable name="plant.coulomb_torque" valueReference="39" description="Coulomb (kinetic) friction torque." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" max="100.0" start="0.25"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="plant.viscous_friction" valueReference="40" description="Viscous friction coefficient." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" max="100.0" start="0.01"/>
+    <ScalarVariable name="plant.breakaway_torque" valueReference="40" description="Breakaway (static) friction torque, at least the Coulomb torque." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" max="100.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="plant.quadratic_drag" valueReference="41" description="Quadratic drag coefficient." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s2/rad2" min="0.0" max="100.0" start="0.000126"/>
+    <ScalarVariable name="plant.viscous_friction" valueReference="41" description="Viscous friction coefficient." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" max="100.0" start="0.01"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="plant.f2v_time_constant" valueReference="42" description="Time constant of the frequency-to-voltage converter." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="10.0" start="0.03"/>
+    <ScalarVariable name="plant.quadratic_drag" valueReference="42" description="Quadratic drag coefficient." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="100.0" start="0.000126"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="plant.f2v_gain" valueReference="43" description="Frequency-to-voltage converter gain." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/(rev/min)" min="-1.0" max="1.0" start="0.001220703125"/>
+    <ScalarVariable name="plant.f2v_time_constant" valueReference="43" description="Time constant of the frequency-to-voltage converter." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.03"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="plant.adc_gain" valueReference="44" description="A/D converter gain." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/V" min="-1000000.0" max="1000000.0" start="819.2"/>
+    <ScalarVariable name="plant.f2v_gain" valueReference="44" description="Frequency-to-voltage converter gain." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/(rev/min)" min="-1.0" max="1.0" start="0.001220703125"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="plant.adc_offset" valueReference="45" description="A/D converter reading at 0 V (shaft at rest)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1000000.0" start="800.0"/>
+    <ScalarVariable name="plant.adc_gain" valueReference="45" description="A/D converter gain." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/V" min="-1000000.0" max="1000000.0" start="819.2"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="plant.adc_max" valueReference="46" description="Largest A/D converter reading (12-bit converter)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="1.0" max="1000000.0" start="4095.0"/>
+    <ScalarVariable name="plant.adc_offset" valueReference="46" description="A/D converter reading at 0 V (shaft at rest)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000000.0" start="800.0"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="plant.noise_enabled" valueReference="47" description="Whether measurement noise is added to the ADC reading." causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="plant.adc_max" valueReference="47" description="Largest A/D converter reading (12-bit converter)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="1.0" max="1000000.0" start="4095.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="plant.noise_sigma" valueReference="48" description="Standard deviation of the ADC measurement noise." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1000.0" start="2.0"/>
+    <ScalarVariable name="plant.noise_enabled" valueReference="48" description="Whether measurement noise is added to the ADC reading." causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="plant.noise_seed" valueReference="49" description="Seed of the measurement noise generator." causality="parameter" variability="fixed" initial="exact">
-      <Integer min="-2147483648" max="2147483647" start="1"/>
+    <ScalarVariable name="plant.noise_sigma" valueReference="49" description="Standard deviation of the ADC measurement noise." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="controller.sample_period" valueReference="50" description="Sample period of the controller." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="plant.noise_seed" valueReference="50" description="Seed of the measurement noise generator." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="-2147483648" max="2147483647" start="1"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="controller.sample_period" valueReference="51" description="Sample period of the controller." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0001" max="1.0" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="controller.adc_offset" valueReference="52" description="ADC reading at standstill." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000000.0" start="800.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="controller.adc_per_rpm" valueReference="53" description="ADC counts per rev/min of shaft speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000.0" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="controller.command_min" valueReference="54" description="Smallest command magnitude the controller outputs." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="controller.command_max" valueReference="55" description="Largest command magnitude the controller outputs (the valve is fully open above)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1500.0"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="controller.stop_speed" valueReference="56" description="Set-point magnitude below which the command is 0 and the controller resets." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="controller.schedule_variable" valueReference="57" description="Scheduling variable: 0 the set-point, 1 the measured speed." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="controller.low_medium_boundary" valueReference="58" description="Boundary between the low and medium regions." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="390.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="controller.low_medium_band" valueReference="59" description="Full width of the hysteresis band around the low/medium boundary." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="controller.medium_high_boundary" valueReference="60" description="Boundary between the medium and high regions." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="540.0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="controller.medium_high_band" valueReference="61" description="Full width of the hysteresis band around the medium/high boundary." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="controller.low_kp" valueReference="62" description="Low region: proportional gain of the PI." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="0.0" max="1000.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="controller.low_ki" valueReference="63" description="Low region: integral gain of the PI." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min.s)" min="0.0" max="10000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="controller.low_shaping_rate" valueReference="64" description="Low region: largest rate of the set-point fed to the feed-forward (0: no limit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min/s" min="0.0" max="1000000.0" start="1500.0"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="controller.low_model_time_constant" valueReference="65" description="Low region: time constant of the expected response the PI compares the speed with." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="controller.low_transfer_time_constant" valueReference="66" description="Low region: time constant with which the offset taken over at a switch fades." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="controller.low_play" valueReference="67" description="Low region: width of the valve play the output inverts (0: none)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="controller.ff_speed1" valueReference="68" description="Feed-forward table, point 1: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="controller.ff_speed2" valueReference="69" description="Feed-forward table, point 2: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="95.0"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="controller.ff_speed3" valueReference="70" description="Feed-forward table, point 3: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="210.0"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="controller.ff_speed4" valueReference="71" description="Feed-forward table, point 4: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="315.0"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="controller.ff_speed5" valueReference="72" description="Feed-forward table, point 5: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="382.5"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="controller.ff_speed6" valueReference="73" description="Feed-forward table, point 6: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="465.0"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="controller.ff_speed7" valueReference="74" description="Feed-forward table, point 7: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="540.0"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="controller.ff_speed8" valueReference="75" description="Feed-forward table, point 8: speed." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="680.0"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="controller.ff_count1" valueReference="76" description="Feed-forward table, point 1: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="731.0"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="controller.ff_count2" valueReference="77" description="Feed-forward table, point 2: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="745.0"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="controller.ff_count3" valueReference="78" description="Feed-forward table, point 3: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="780.0"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="controller.ff_count4" valueReference="79" description="Feed-forward table, point 4: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="830.0"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="controller.ff_count5" valueReference="80" description="Feed-forward table, point 5: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="885.0"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="controller.ff_count6" valueReference="81" description="Feed-forward table, point 6: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="995.0"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="controller.ff_count7" valueReference="82" description="Feed-forward table, point 7: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1095.0"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="controller.ff_count8" valueReference="83" description="Feed-forward table, point 8: command." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1295.0"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="controller.medium_r1" valueReference="84" description="Medium region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1)." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="-0.7524142752092018"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="controller.medium_s0" valueReference="85" description="Medium region RST: coefficient s0 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="3.15055914103374"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="controller.medium_s1" valueReference="86" description="Medium region RST: coefficient s1 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-5.5632772889139215"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="controller.medium_s2" valueReference="87" description="Medium region RST: coefficient s2 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="2.431071476057841"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="controller.high_r1" valueReference="88" description="High region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1)." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="-0.8421200027842816"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="controller.high_s0" valueReference="89" description="High region RST: coefficient s0 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="1.342546497427199"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="controller.high_s1" valueReference="90" description="High region RST: coefficient s1 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-2.555934848877006"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="controller.high_s2" valueReference="91" description="High region RST: coefficient s2 of S." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="1.2191669879997578"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

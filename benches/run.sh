@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs every benchmark in one session and writes BENCHMARKS.md: the FMUs are rebuilt, criterion
+# runs fmu/benches/do_step.rs (short runs: the machine is small and shared), FMPy runs the same
+# experiments (benches/fmpy_prbs.py), and benches/report.py writes the figures with the machine.
+# Needs .venv (created by scripts/test.sh).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+if [[ ! -x .venv/bin/python ]]; then
+    echo "error: .venv is missing: run scripts/test.sh once first" >&2
+    exit 1
+fi
+TARGET=${CARGO_TARGET_DIR:-target}
+SINCE=$(date +%s)
+mkdir -p "$TARGET/bench"
+
+cargo xtask fmu
+cargo bench -p airmotor-fmu --bench do_step -- --warm-up-time 1 --measurement-time 3
+.venv/bin/python benches/fmpy_prbs.py --json "$TARGET/bench/fmpy_prbs.json"
+.venv/bin/python benches/report.py --fmpy "$TARGET/bench/fmpy_prbs.json" \
+    --criterion "$TARGET/criterion" --since "$SINCE"

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The project's test command (the README's): formatting, the six packaged FMUs, the committed
+# modelDescription files, every Rust test (including the end-to-end tests that load the
+# packaged FMUs), clippy, and the FMPy gate (tests/python) in a pinned virtualenv at .venv.
+# Needs only the Rust toolchain, a C compiler and Python 3.11 with pip; pip reaches PyPI the
+# first time and whenever tests/python/requirements.txt changes.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+# --- Python virtualenv from the pinned requirements -------------------------------------------
+REQUIREMENTS=tests/python/requirements.txt
+VENV=.venv
+STAMP="$VENV/.requirements.sha256"
+PYTHON_HOST=$(command -v python3.11 || command -v python3 || true)
+if [[ -z "$PYTHON_HOST" ]]; then
+    echo "error: python3.11 (or python3) is needed for the FMPy tests" >&2
+    exit 1
+fi
+if [[ ! -x "$VENV/bin/python" ]]; then
+    step "creating $VENV with $("$PYTHON_HOST" --version 2>&1)"
+    rm -rf "$VENV"
+    if ! "$PYTHON_HOST" -m venv "$VENV"; then
+        # Debian-style Pythons may lack ensurepip: make the venv bare, then install pip into
+        # it with the host's pip.
+        rm -rf "$VENV"
+        "$PYTHON_HOST" -m venv --without-pip "$VENV"
+        "$PYTHON_HOST" -m pip --python "$VENV/bin/python" install --quiet pip
+    fi
+fi
+WANT=$(sha256sum "$REQUIREMENTS" | cut -d' ' -f1)
+if [[ "$(cat "$STAMP" 2>/dev/null || true)" != "$WANT" ]]; then
+    step "installing $REQUIREMENTS into $VENV"
+    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$REQUIREMENTS"
+    echo "$WANT" > "$STAMP"
+fi
+
+# --- Rust --------------------------------------------------------------------------------------
+step "cargo fmt --all -- --check"
+cargo fmt --all -- --check
+
+# The check comes before `cargo xtask fmu`, which rewrites the XML: after it the check could
+# not fail.
+step "cargo xtask xml --check"
+cargo xtask xml --check
+
+step "cargo xtask fmu"
+cargo xtask fmu
+
+step "cargo test --workspace --all-targets"
+cargo test --workspace --all-targets
+
+step "cargo clippy --workspace --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+# --- FMPy gate -----------------------------------------------------------------------------------
+step "pytest tests/python"
+"$VENV/bin/python" -m pytest -q tests/python
