@@ -459,6 +459,15 @@ impl Instance<'_> {
             f(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()))
     }
 
+    /// Writes Boolean variables.
+    pub fn set_booleans(&self, vrs: &[u32], values: &[bool]) -> Status {
+        let h = self.handle;
+        let ints: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
+        call!(self, "fmi2SetBoolean": fmi2::types::fmi2SetBooleanTYPE, "fmi3SetBoolean": fmi3::types::fmi3SetTYPE<bool>,
+            |f| f(h, vrs.as_ptr(), vrs.len(), ints.as_ptr()),
+            f(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()))
+    }
+
     /// Sets debug logging for the named categories (all when empty).
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> Status {
         let names: Vec<CString> = categories

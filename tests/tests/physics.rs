@@ -107,3 +107,162 @@ fn the_closed_loop_settles_at_each_region_set_point() {
         );
     }
 }
+
+/// Holds constant inputs on a fresh AirMotor instance and records `outputs` every 10 ms.
+fn hold(
+    fmu: &Fmu,
+    setup: &[(&str, f64)],
+    inputs: Vec<(String, f64)>,
+    seconds: f64,
+    outputs: &[&str],
+) -> fmu_host::Run {
+    let inst = fmu.instantiate("hold", None, false).expect("instance");
+    for (name, value) in setup {
+        assert_eq!(inst.set_real(name, *value), 0, "{name}");
+    }
+    let input = move |_t: f64| inputs.clone();
+    simulate(&inst, 0.0, seconds, 0.01, &input, outputs).expect("run")
+}
+
+#[test]
+fn negative_commands_mirror_the_map_and_pressure_stays_below_the_supply() {
+    let fmu = load("AirMotor");
+    let outputs = ["speed", "chamber_pressure", "valve_pressure"];
+    let cmd = |c: f64| vec![("valve_command".to_owned(), c)];
+    let forward = hold(&fmu, &[], cmd(1100.0), 5.0, &outputs);
+    let backward = hold(&fmu, &[], cmd(-1100.0), 5.0, &outputs);
+    let (f, b) = (forward.column("speed"), backward.column("speed"));
+    assert!(f.last().copied().unwrap_or(0.0) > 500.0);
+    assert!(
+        f.iter().zip(&b).all(|(x, y)| *x == -*y),
+        "negative commands do not mirror the map"
+    );
+    for (supply, command) in [(4.5, 4095.0), (3.0, 1300.0)] {
+        let inputs = vec![
+            ("valve_command".to_owned(), command),
+            ("supply_pressure".to_owned(), supply),
+        ];
+        let run = hold(&fmu, &[], inputs, 3.0, &outputs);
+        let peak = run
+            .column("chamber_pressure")
+            .into_iter()
+            .chain(run.column("valve_pressure"))
+            .fold(f64::MIN, f64::max);
+        assert!(
+            peak <= supply + 1e-12,
+            "pressure {peak} bar above the {supply} bar supply"
+        );
+        assert!(
+            peak > 0.8 * supply,
+            "the valve should open fully at {command} counts"
+        );
+    }
+}
+
+#[test]
+fn a_step_from_900_to_1200_counts_has_a_time_constant_of_0_15_to_0_4_s() {
+    let fmu = load("AirMotor");
+    let inst = fmu.instantiate("step", None, false).expect("instance");
+    let input = |t: f64| {
+        vec![(
+            "valve_command".to_owned(),
+            if t < 5.0 { 900.0 } else { 1200.0 },
+        )]
+    };
+    let run = simulate(&inst, 0.0, 8.0, 0.001, &input, &["speed"]).expect("run");
+    let (time, speed) = (run.column("time"), run.column("speed"));
+    let at = |t: f64| speed[time.iter().position(|&x| x >= t - 1e-9).expect("time")];
+    let (w0, w1) = (at(5.0), at(8.0));
+    let k = (0..time.len())
+        .find(|&i| time[i] > 5.0 && speed[i] >= w0 + 0.632 * (w1 - w0))
+        .expect("rises");
+    let tau = time[k] - 5.0;
+    assert!(
+        (0.15..=0.4).contains(&tau),
+        "time constant {tau} s ({w0} -> {w1} rev/min)"
+    );
+}
+
+#[test]
+fn noise_is_off_by_default_and_reproducible_from_its_seed() {
+    let fmu = load("AirMotor");
+    let run = |enabled: bool, seed: i32| {
+        let inst = fmu.instantiate("noise", None, false).expect("instance");
+        assert_eq!(inst.set_booleans(&[fmu.vr("noise_enabled")], &[enabled]), 0);
+        assert_eq!(inst.set_integers(&[fmu.vr("noise_seed")], &[seed]), 0);
+        let input = |_t: f64| vec![("valve_command".to_owned(), 1000.0)];
+        simulate(&inst, 0.0, 2.0, 0.01, &input, &["adc_speed"])
+            .expect("run")
+            .column("adc_speed")
+    };
+    let quiet = run(false, 1);
+    assert_eq!(
+        quiet,
+        run(false, 2),
+        "the seed must not matter with noise off"
+    );
+    let noisy = run(true, 7);
+    assert_eq!(noisy, run(true, 7), "same seed, same noise");
+    assert_ne!(noisy, run(true, 8), "another seed, other noise");
+    assert_ne!(noisy, quiet);
+}
+
+#[test]
+fn region_switches_are_bumpless_and_saturation_does_not_wind_up() {
+    let fmu = load("AirMotorServo");
+    let inst = fmu.instantiate("servo", None, false).expect("instance");
+    let (setpoint, command, speed) = (fmu.vr("setpoint"), fmu.vr("valve_command"), fmu.vr("speed"));
+    let region = fmu.vr("region");
+    assert_eq!(inst.initialize(0.0), 0);
+    let schedule = |t: f64| match t {
+        t if t < 4.0 => 200.0,
+        t if t < 8.0 => 450.0,
+        t if t < 12.0 => 620.0,
+        t if t < 16.0 => 200.0,
+        t if t < 21.0 => 900.0, // beyond the top speed: the valve saturates
+        _ => 450.0,
+    };
+    let (mut last_region, mut last_command) = (0, 0.0);
+    let mut switches = 0;
+    let (mut saturated_speed, mut recovery_low, mut late_error) = (0.0, f64::MAX, 0.0f64);
+    for k in 0..2600 {
+        let t = k as f64 * 0.01;
+        assert_eq!(inst.set_reals(&[setpoint], &[schedule(t)]), 0);
+        assert_eq!(inst.do_step(t, 0.01), 0);
+        let r = inst.get_integers(&[region]).expect("region")[0];
+        let v = inst.get_reals(&[command, speed]).expect("outputs");
+        if k > 0 && r != last_region {
+            switches += 1;
+            assert!(
+                (v[0] - last_command).abs() <= 50.0,
+                "t = {t}: command jumps {last_command} -> {} at a region switch",
+                v[0]
+            );
+        }
+        if (20.99..21.0).contains(&t) {
+            saturated_speed = v[1];
+        }
+        if t >= 21.0 {
+            recovery_low = recovery_low.min(v[1]);
+        }
+        if t >= 24.0 {
+            late_error = late_error.max((v[1] - 450.0).abs() / 450.0);
+        }
+        (last_region, last_command) = (r, v[0]);
+    }
+    assert!(switches >= 4, "only {switches} region switches");
+    assert!(
+        saturated_speed > 600.0,
+        "the set-point 900 should saturate the valve ({saturated_speed})"
+    );
+    let overshoot = (450.0 - recovery_low) / (saturated_speed - 450.0) * 100.0;
+    assert!(
+        overshoot < 15.0,
+        "recovery overshoot after saturation {overshoot:.1} %"
+    );
+    assert!(
+        late_error <= 0.02,
+        "not settled 3 s after saturation: {:.1} % off",
+        late_error * 100.0
+    );
+}
