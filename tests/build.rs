@@ -1,8 +1,88 @@
-//! Builds the C shim that receives FMI 2's variadic log calls.
+//! Builds the C shim that receives FMI 2's variadic log calls, and the C test FMUs of
+//! `c_fmus/` as shared libraries in `OUT_DIR` (their paths reach `src/fixtures.rs` as
+//! `AIRMOTOR_C_FMU_*` environment variables at compile time).
+
+use std::path::{Path, PathBuf};
+
+/// One shared library to build: its file name in `OUT_DIR`, its source and extra flags.
+struct Library {
+    env: &'static str,
+    file: &'static str,
+    source: &'static str,
+    defines: &'static [&'static str],
+}
+
+const LIBRARIES: &[Library] = &[
+    Library {
+        env: "AIRMOTOR_C_FMU_COUNTER",
+        file: "Counter.so",
+        source: "c_fmus/Counter/Counter.c",
+        defines: &[],
+    },
+    Library {
+        env: "AIRMOTOR_C_FMU_COUNTER_NO_GET_STRING_STATUS",
+        file: "Counter-no-fmi2GetStringStatus.so",
+        source: "c_fmus/Counter/Counter.c",
+        defines: &["-DOMIT_FMI2_GET_STRING_STATUS"],
+    },
+    Library {
+        env: "AIRMOTOR_C_FMU_INTEGRATOR",
+        file: "Integrator.so",
+        source: "c_fmus/Integrator/Integrator.c",
+        defines: &[],
+    },
+    Library {
+        env: "AIRMOTOR_C_FMU_TRIVIAL",
+        file: "Trivial.so",
+        source: "c_fmus/Trivial/Trivial.c",
+        defines: &[],
+    },
+];
+
 fn main() {
     println!("cargo:rerun-if-changed=src/fmi2_logger.c");
     cc::Build::new()
         .file("src/fmi2_logger.c")
         .warnings(true)
         .compile("fmi2_logger");
+
+    for path in [
+        "c_fmus/common/fmi2_decls.h",
+        "c_fmus/common/fmi3_decls.h",
+        "c_fmus/Counter/Counter.c",
+        "c_fmus/Integrator/Integrator.c",
+        "c_fmus/Trivial/Trivial.c",
+    ] {
+        println!("cargo:rerun-if-changed={path}");
+    }
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));
+    let compiler = cc::Build::new().get_compiler();
+    for lib in LIBRARIES {
+        let target = out.join(lib.file);
+        build_shared(&compiler, lib, &target);
+        println!("cargo:rustc-env={}={}", lib.env, target.display());
+    }
+}
+
+/// Compiles one FMU into a shared library; any compiler diagnostic becomes a cargo warning.
+fn build_shared(compiler: &cc::Tool, lib: &Library, target: &Path) {
+    let mut command = compiler.to_command();
+    command
+        .args(["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-O2"])
+        .args(["-shared", "-fPIC", "-fvisibility=hidden"])
+        .args(lib.defines)
+        .arg("-o")
+        .arg(target)
+        .arg(lib.source)
+        .arg("-lm");
+    let output = match command.output() {
+        Ok(output) => output,
+        Err(e) => panic!("running {command:?}: {e}"),
+    };
+    for line in String::from_utf8_lossy(&output.stderr).lines() {
+        println!("cargo:warning={}: {line}", lib.file);
+    }
+    if !output.status.success() {
+        panic!("{command:?} failed with {}", output.status);
+    }
 }

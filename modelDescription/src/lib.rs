@@ -6,10 +6,17 @@
 //! both come from that one table, so they cannot drift apart.
 
 mod guid;
+mod read;
 mod spec;
 mod write;
 
 pub use guid::interface_token;
+pub use read::{
+    BaseUnitDefinition, CoSimulationCaps, Dependency, DependencyKind, Dimension,
+    DisplayUnitDefinition, EnumerationItem, Experiment, ModelDescription, ReadError,
+    ScalarVariable, TypeDefinition, UnitDefinition, VariableType, check_model_description,
+    read_model_description,
+};
 pub use spec::{
     BaseUnit, Causality, DefaultExperiment, DisplayUnit, Initial, LogCategory, ModelSpec,
     ScalarType, Unit, Variability, Variable,

@@ -1,4 +1,13 @@
-//! The airmotor runner: imports FMI co-simulation FMUs and runs scenario files.
+//! The airmotor runner: imports any FMI 2.0 / 3.0 co-simulation FMU and runs scenario files.
 //!
-//! Its stages (import, scenario, master, identify, validate, report, hardware) arrive as
-//! modules in their own issues; this crate holds the place in the workspace until then.
+//! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
+//! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
+//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
+
+pub mod import;
+pub mod master;
+pub mod record;
+pub mod run;
+pub mod scenario;
+pub mod simulate;
+pub mod unit;

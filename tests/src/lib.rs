@@ -13,6 +13,8 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+pub mod fixtures;
+
 /// FMI version of a packaged FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Version {

@@ -3,13 +3,9 @@
 //! - `fmu`: writes each model's `modelDescription.xml` (FMI 2 and 3) and a readable
 //!   `variables.md` under `modelDescription/<Model>/`,
 //!   builds the model library in release mode and zips `target/fmu/fmi{2,3}/<Model>.fmu`;
-//! - `xml [--check]`: only (re)writes the XML, or checks that the committed files are current;
-//! - `simulate FMU [--input CSV] [--output CSV] [--stop-time T] [--step-size H]`: runs one of
-//!   our packaged FMUs through its C API over its default experiment (inputs interpolated
-//!   linearly between CSV rows, as FMPy does), writing every output as CSV;
-//! - `run`: the main job: `fmu`, then the closed loop's set-point staircase, `out/servo.csv`.
-
-mod simulate;
+//! - `xml [--check]`: only (re)writes the XML, or checks that the committed files are current.
+//!
+//! Running FMUs is the runner's job: `airmotor simulate` and `airmotor run`.
 
 use airmotor_fmu::models::{MODEL_IDENTIFIERS, spec_of};
 use anyhow::{Context, Result, bail};
@@ -40,7 +36,7 @@ fn target_dir(root: &Path) -> PathBuf {
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename, so no half file is left.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().context("path has a parent")?;
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let tmp = path.with_extension("partial");
@@ -189,13 +185,6 @@ fn main() -> Result<()> {
         ["fmu"] => fmu(&root),
         ["xml"] => xml(&root, false),
         ["xml", "--check"] => xml(&root, true),
-        ["simulate", rest @ ..] => simulate::command(rest),
-        ["run"] => {
-            fmu(&root)?;
-            simulate::main_job(&root)
-        }
-        _ => bail!(
-            "usage: cargo xtask fmu | xml [--check] | run | simulate FMU [--input CSV] [--output CSV] [--stop-time T] [--step-size H]"
-        ),
+        _ => bail!("usage: cargo xtask fmu | cargo xtask xml [--check]"),
     }
 }

@@ -1,24 +1,9 @@
 //! The host's logging callback, FMI 2 (variadic, always called with `"%s"`) or FMI 3.
 
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_int, c_void};
 
-/// FMI 2 `fmi2CallbackLogger`: variadic, `printf`-style.
-pub type Fmi2Logger = unsafe extern "C" fn(
-    component_environment: *mut c_void,
-    instance_name: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-    ...
-);
-
-/// FMI 3 `fmi3LogMessageCallback`.
-pub type Fmi3Logger = unsafe extern "C" fn(
-    instance_environment: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-);
+pub use fmi_abi::fmi2::Fmi2Logger;
+pub use fmi_abi::fmi3::Fmi3Logger;
 
 /// Where log messages go.
 #[derive(Debug, Clone, Copy)]

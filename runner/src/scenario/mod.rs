@@ -1,0 +1,520 @@
+//! Scenario files (TOML): the experiment, the units and their start values, connections,
+//! stimuli and recording, checked against the units' variables before anything runs. Every
+//! error names the file, line and column, and the key at fault.
+
+pub mod stimulus;
+
+use crate::import::{Fmu, Log};
+use crate::master::{Algorithm, Connection, Drive, PortRef, TimeGrid};
+use crate::unit::{Direction, FmuUnit, PortType, Unit, Value};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use toml::Spanned;
+
+/// A scenario error: where in which file, and what is wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}:{line}:{column}: {message}", file = .file.display())]
+pub struct ScenarioError {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong, naming the key.
+    pub message: String,
+}
+
+/// The `[experiment]` table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSpec {
+    /// Start time, s (default 0).
+    #[serde(default)]
+    pub start: f64,
+    /// Stop time, s.
+    pub stop: f64,
+    /// Communication step, s.
+    pub step: f64,
+    /// `gauss-seidel` (default) or `jacobi`.
+    #[serde(default)]
+    pub algorithm: Algorithm,
+}
+
+/// A `[[unit]]` table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitSpec {
+    /// Name used in connections and records.
+    pub name: Spanned<String>,
+    /// The `.fmu`, relative to the scenario file.
+    pub fmu: Spanned<String>,
+    /// Parameter values, by variable name.
+    #[serde(default)]
+    pub parameters: Values,
+    /// Start values of any settable variable, by name.
+    #[serde(default)]
+    pub start: Values,
+}
+
+/// Values by variable name, each with where it was written.
+pub type Values = std::collections::BTreeMap<Spanned<String>, Spanned<toml::Value>>;
+
+/// A `[[connection]]` table: `from = "a.y"`, `to = "b.u"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectionSpec {
+    /// The output, `unit.variable`.
+    pub from: Spanned<String>,
+    /// The input, `unit.variable`.
+    pub to: Spanned<String>,
+}
+
+/// The `[record]` table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordSpec {
+    /// `unit.variable` names (default: every output of every unit).
+    #[serde(default)]
+    pub variables: Vec<Spanned<String>>,
+    /// Record every n-th communication point (and the last).
+    #[serde(default = "one")]
+    pub decimation: Spanned<u64>,
+}
+
+fn one() -> Spanned<u64> {
+    Spanned::new(0..0, 1)
+}
+
+impl Default for RecordSpec {
+    fn default() -> Self {
+        RecordSpec {
+            variables: Vec::new(),
+            decimation: one(),
+        }
+    }
+}
+
+/// A whole scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// One line about the scenario.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The time grid.
+    pub experiment: ExperimentSpec,
+    /// The units.
+    #[serde(rename = "unit", default)]
+    pub units: Vec<UnitSpec>,
+    /// Connections as tables.
+    #[serde(rename = "connection", default)]
+    pub connection_tables: Vec<ConnectionSpec>,
+    /// Connections as `"a.y -> b.u"` strings.
+    #[serde(default)]
+    pub connections: Vec<Spanned<String>>,
+    /// Stimuli: each table has `input = "unit.variable"` and the signal's `kind` and keys.
+    #[serde(rename = "stimulus", default)]
+    pub stimuli: Vec<Spanned<toml::Table>>,
+    /// What to record.
+    #[serde(default)]
+    pub record: RecordSpec,
+    /// Tables that later stages read (identification, criteria); kept as they are.
+    #[serde(flatten)]
+    pub rest: toml::Table,
+}
+
+/// A scenario ready to run: units instantiated, wiring and signals resolved.
+pub struct Scenario {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// What the file says.
+    pub spec: ScenarioFile,
+    /// Loaded FMUs, one per unit (kept alive with their instances).
+    pub fmus: Vec<Fmu>,
+    /// The units, in declaration order.
+    pub units: Vec<Box<dyn Unit>>,
+    /// Start values per unit.
+    pub start_values: Vec<Vec<(usize, Value)>>,
+    /// Connections.
+    pub connections: Vec<Connection>,
+    /// Drives from stimuli.
+    pub drives: Vec<Drive>,
+    /// Recorded ports and their column names.
+    pub record: Vec<(String, PortRef)>,
+    /// Time grid.
+    pub grid: TimeGrid,
+    /// The log all units write into.
+    pub log: Arc<Log>,
+}
+
+/// Line and column (1-based) of byte offset `at` in `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count())
+        .unwrap_or(0)
+        + 1;
+    (line, column)
+}
+
+/// Edit distance, for "did you mean".
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The closest of `candidates` to `name`, if it is close enough to be a likely typo.
+pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .map(|c| (distance(name, c), c))
+        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 3).max(2))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Reads and checks a scenario, then imports and instantiates its units.
+pub struct Loader<'a> {
+    file: &'a Path,
+    text: String,
+}
+
+impl<'a> Loader<'a> {
+    fn error(&self, span: std::ops::Range<usize>, message: impl Into<String>) -> ScenarioError {
+        let (line, column) = line_column(&self.text, span.start);
+        ScenarioError {
+            file: self.file.to_owned(),
+            line,
+            column,
+            message: message.into(),
+        }
+    }
+
+    /// Reads the file and parses it.
+    pub fn read(file: &'a Path) -> Result<(Loader<'a>, ScenarioFile), ScenarioError> {
+        let text = std::fs::read_to_string(file).map_err(|e| ScenarioError {
+            file: file.to_owned(),
+            line: 1,
+            column: 1,
+            message: format!("cannot read: {e}"),
+        })?;
+        let loader = Loader { file, text };
+        let spec: ScenarioFile = toml::from_str(&loader.text).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            loader.error(span, e.message().to_owned())
+        })?;
+        Ok((loader, spec))
+    }
+
+    /// Resolves `unit.variable` against the units, with a suggestion when it is unknown.
+    fn port(
+        &self,
+        units: &[Box<dyn Unit>],
+        text: &Spanned<String>,
+        key: &str,
+    ) -> Result<PortRef, ScenarioError> {
+        let span = text.span();
+        let value = text.get_ref();
+        let Some((unit_name, variable)) = value.split_once('.') else {
+            return Err(self.error(span, format!("{key} = \"{value}\": write `unit.variable`")));
+        };
+        let Some(unit) = units.iter().position(|u| u.name() == unit_name) else {
+            let hint = closest(unit_name, units.iter().map(|u| u.name()))
+                .map(|c| format!(" (did you mean `{c}`?)"))
+                .unwrap_or_default();
+            return Err(self.error(
+                span,
+                format!("{key} = \"{value}\": no unit named `{unit_name}`{hint}"),
+            ));
+        };
+        let ports = units[unit].ports();
+        match ports.iter().position(|p| p.name == variable) {
+            Some(port) => Ok(PortRef { unit, port }),
+            None => {
+                let hint = closest(variable, ports.iter().map(|p| p.name.as_str()))
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                Err(self.error(
+                    span,
+                    format!(
+                        "{key} = \"{value}\": unit `{unit_name}` has no variable `{variable}`{hint}"
+                    ),
+                ))
+            }
+        }
+    }
+
+    /// A start value from TOML, checked against the variable's type.
+    fn start_value(
+        &self,
+        unit: &dyn Unit,
+        name: &str,
+        value: &toml::Value,
+        span: std::ops::Range<usize>,
+    ) -> Result<(usize, Value), ScenarioError> {
+        let ports = unit.ports();
+        let Some(index) = ports.iter().position(|p| p.name == name) else {
+            let hint = closest(name, ports.iter().map(|p| p.name.as_str()))
+                .map(|c| format!(" (did you mean `{c}`?)"))
+                .unwrap_or_default();
+            return Err(self.error(
+                span,
+                format!("unit `{}` has no variable `{name}`{hint}", unit.name()),
+            ));
+        };
+        let port = &ports[index];
+        if !matches!(port.direction, Direction::Parameter | Direction::Input) {
+            return Err(self.error(
+                span,
+                format!(
+                    "`{}.{name}` is an {:?}, not a parameter or input: it cannot be given a value",
+                    unit.name(),
+                    port.direction
+                )
+                .to_lowercase(),
+            ));
+        }
+        let converted = match (port.ty, value) {
+            (PortType::Float64, toml::Value::Float(x)) => Value::Number(*x),
+            (PortType::Float64, toml::Value::Integer(i)) => Value::Number(*i as f64),
+            (PortType::Int32, toml::Value::Integer(i)) if i32::try_from(*i).is_ok() => {
+                Value::Number(*i as f64)
+            }
+            (PortType::Boolean, toml::Value::Boolean(b)) => {
+                Value::Number(if *b { 1.0 } else { 0.0 })
+            }
+            (PortType::String, toml::Value::String(s)) => Value::Text(s.clone()),
+            (ty, v) => {
+                return Err(self.error(
+                    span,
+                    format!(
+                        "`{}.{name}` is {ty:?}; {} is not a {ty:?} value",
+                        unit.name(),
+                        v
+                    ),
+                ));
+            }
+        };
+        Ok((index, converted))
+    }
+
+    /// Imports the units and resolves everything; errors come before anything runs.
+    pub fn load(
+        self,
+        spec: ScenarioFile,
+        log: Arc<Log>,
+        logging_on: bool,
+    ) -> Result<Scenario, ScenarioError> {
+        let base = self.file.parent().map(Path::to_owned).unwrap_or_default();
+        let e = &spec.experiment;
+        let grid = TimeGrid {
+            start: e.start,
+            stop: e.stop,
+            step: e.step,
+        };
+        if !(e.step > 0.0 && e.stop >= e.start) {
+            let at = self.text.find("[experiment]").unwrap_or(0);
+            return Err(self.error(
+                at..at,
+                format!(
+                    "experiment: step = {} must be > 0 and stop = {} >= start = {}",
+                    e.step, e.stop, e.start
+                ),
+            ));
+        }
+        if spec.units.is_empty() {
+            return Err(self.error(0..0, "the scenario has no [[unit]]"));
+        }
+        let mut fmus = Vec::new();
+        let mut units: Vec<Box<dyn Unit>> = Vec::new();
+        for (i, u) in spec.units.iter().enumerate() {
+            if spec.units[..i]
+                .iter()
+                .any(|o| o.name.get_ref() == u.name.get_ref())
+            {
+                return Err(self.error(
+                    u.name.span(),
+                    format!("name = \"{}\": two units have this name", u.name.get_ref()),
+                ));
+            }
+            let path = base.join(u.fmu.get_ref());
+            let fmu = Fmu::open(&path).map_err(|err| {
+                self.error(
+                    u.fmu.span(),
+                    format!("fmu = \"{}\": {err}", u.fmu.get_ref()),
+                )
+            })?;
+            let unit =
+                FmuUnit::new(&fmu, u.name.get_ref(), log.clone(), logging_on).map_err(|err| {
+                    self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
+                })?;
+            units.push(Box::new(unit));
+            fmus.push(fmu);
+        }
+        let mut start_values = Vec::new();
+        for (u, unit_spec) in spec.units.iter().enumerate() {
+            let mut values = Vec::new();
+            for table in [&unit_spec.parameters, &unit_spec.start] {
+                for (name, value) in table {
+                    values.push(self.start_value(
+                        units[u].as_ref(),
+                        name.get_ref(),
+                        value.get_ref(),
+                        name.span(),
+                    )?);
+                }
+            }
+            start_values.push(values);
+        }
+        let mut connections = Vec::new();
+        for c in &spec.connection_tables {
+            connections.push(Connection {
+                from: self.port(&units, &c.from, "from")?,
+                to: self.port(&units, &c.to, "to")?,
+            });
+        }
+        for c in &spec.connections {
+            let Some((from, to)) = c.get_ref().split_once("->") else {
+                return Err(self.error(
+                    c.span(),
+                    format!(
+                        "connection \"{}\": write \"unit.output -> unit.input\"",
+                        c.get_ref()
+                    ),
+                ));
+            };
+            let from = Spanned::new(c.span(), from.trim().to_owned());
+            let to = Spanned::new(c.span(), to.trim().to_owned());
+            connections.push(Connection {
+                from: self.port(&units, &from, "connection")?,
+                to: self.port(&units, &to, "connection")?,
+            });
+        }
+        for c in &connections {
+            let (from, to) = (
+                &units[c.from.unit].ports()[c.from.port],
+                &units[c.to.unit].ports()[c.to.port],
+            );
+            let text = format!(
+                "{}.{} -> {}.{}",
+                units[c.from.unit].name(),
+                from.name,
+                units[c.to.unit].name(),
+                to.name
+            );
+            let at = self.text.find(&from.name).unwrap_or(0);
+            if from.direction != Direction::Output {
+                return Err(self.error(
+                    at..at,
+                    format!("connection {text}: `{}` is not an output", from.name),
+                ));
+            }
+            if to.direction != Direction::Input {
+                return Err(self.error(
+                    at..at,
+                    format!(
+                        "connection {text}: `{}` is not an input (two inputs cannot be connected)",
+                        to.name
+                    ),
+                ));
+            }
+            if from.ty != to.ty {
+                return Err(self.error(
+                    at..at,
+                    format!(
+                        "connection {text}: types differ ({:?} -> {:?})",
+                        from.ty, to.ty
+                    ),
+                ));
+            }
+        }
+        let mut drives = Vec::new();
+        for s in &spec.stimuli {
+            let mut table = s.get_ref().clone();
+            let Some(toml::Value::String(input)) = table.remove("input") else {
+                return Err(self.error(s.span(), "[[stimulus]] needs `input = \"unit.variable\"`"));
+            };
+            let at = self.text[s.span()]
+                .find(&input)
+                .map(|i| s.span().start + i)
+                .unwrap_or(s.span().start);
+            let target = self.port(&units, &Spanned::new(at..at, input.clone()), "input")?;
+            let port = &units[target.unit].ports()[target.port];
+            if port.direction != Direction::Input {
+                return Err(self.error(at..at, format!("input = \"{input}\": `{}` is not an input; a stimulus can only drive inputs", port.name)));
+            }
+            let stimulus = stimulus::StimulusSpec::deserialize(toml::Value::Table(table))
+                .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
+            let signal = stimulus::compile(&stimulus, &base, grid.step)
+                .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
+            drives.push(Drive {
+                target,
+                signal: Box::new(move |n, t| signal.at(n, t)),
+            });
+        }
+        let mut record = Vec::new();
+        if spec.record.variables.is_empty() {
+            for (u, unit) in units.iter().enumerate() {
+                for (p, port) in unit.ports().iter().enumerate() {
+                    if port.direction == Direction::Output && port.ty != PortType::String {
+                        record.push((
+                            format!("{}.{}", unit.name(), port.name),
+                            PortRef { unit: u, port: p },
+                        ));
+                    }
+                }
+            }
+        } else {
+            for v in &spec.record.variables {
+                record.push((v.get_ref().clone(), self.port(&units, v, "variables")?));
+            }
+        }
+        if *spec.record.decimation.get_ref() == 0 {
+            return Err(self.error(
+                spec.record.decimation.span(),
+                "decimation = 0: record every n-th point with n >= 1",
+            ));
+        }
+        Ok(Scenario {
+            file: self.file.to_owned(),
+            spec,
+            fmus,
+            units,
+            start_values,
+            connections,
+            drives,
+            record,
+            grid,
+            log,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_and_positions() {
+        assert_eq!(
+            closest("sped", ["speed", "adc_speed", "time"].into_iter()),
+            Some("speed")
+        );
+        assert_eq!(closest("zzzzzz", ["speed"].into_iter()), None);
+        assert_eq!(line_column("a\nbc\nd", 4), (2, 3));
+    }
+}

@@ -1,0 +1,122 @@
+//! Scenario files end to end: the shipped scenarios run, and wrong files are refused with
+//! the file, line, column and key before anything runs.
+
+use airmotor_runner::import::Log;
+use airmotor_runner::run::{RunError, run_scenario};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace")
+        .to_path_buf()
+}
+
+fn run(file: &Path) -> Result<airmotor_runner::run::Finished, RunError> {
+    let out = tempfile::tempdir().expect("dir");
+    run_scenario(file, out.path(), Arc::new(Log::new(false)))
+}
+
+#[test]
+fn every_shipped_scenario_runs() {
+    let mut ran = 0;
+    for entry in std::fs::read_dir(root().join("scenarios")).expect("scenarios") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let finished = run(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(finished.summary.outcome.rows > 100, "{}", path.display());
+            assert!(finished.summary.outcome.terminated_by.is_none());
+            ran += 1;
+        }
+    }
+    assert!(ran >= 6, "only {ran} scenarios");
+}
+
+#[test]
+fn the_two_fmu_loop_settles_like_the_single_closed_loop_fmu() {
+    let two = run(&root().join("scenarios/closed_loop.toml")).expect("two FMUs");
+    let one = run(&root().join("scenarios/closed_loop_servo.toml")).expect("one FMU");
+    let speed = |f: &airmotor_runner::run::Finished, name: &str, t: f64| {
+        let c = f
+            .summary
+            .columns
+            .iter()
+            .position(|n| n == name)
+            .expect("column")
+            + 1;
+        f.rows.iter().find(|r| r[0] >= t - 1e-9).expect("row")[c]
+    };
+    for (t, target) in [(3.9, 200.0), (7.9, 450.0), (11.9, 620.0)] {
+        let (a, b) = (speed(&two, "plant.speed", t), speed(&one, "servo.speed", t));
+        assert!((a - target).abs() < 0.05 * target, "two FMUs at {t}: {a}");
+        assert!((b - target).abs() < 0.05 * target, "one FMU at {t}: {b}");
+    }
+    assert_eq!(two.summary.order, ["controller", "plant"]);
+}
+
+#[test]
+fn runs_are_bit_identical() {
+    let file = root().join("scenarios/prbs_low.toml");
+    assert_eq!(run(&file).expect("a").rows, run(&file).expect("b").rows);
+}
+
+/// Writes a scenario next to the shipped ones (so FMU paths resolve) and returns its error.
+fn error_of(name: &str, text: &str) -> String {
+    let dir = tempfile::Builder::new()
+        .prefix("scenario-")
+        .tempdir_in(root().join("scenarios"))
+        .expect("dir");
+    let file = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&file, text).expect("write");
+    match run(&file) {
+        Ok(_) => panic!("{name} was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+const PLANT: &str = "[experiment]\nstop = 1.0\nstep = 0.01\n\n[[unit]]\nname = \"plant\"\nfmu = \"../../target/fmu/fmi3/AirMotor.fmu\"\n";
+
+#[test]
+fn wrong_scenarios_are_refused_with_position_and_suggestion() {
+    let e = error_of(
+        "typo",
+        &format!("{PLANT}\n[record]\nvariables = [\"plant.sped\"]\n"),
+    );
+    assert!(
+        e.contains("typo.toml:10:") && e.contains("did you mean `speed`?"),
+        "{e}"
+    );
+    let e = error_of(
+        "output",
+        &format!(
+            "{PLANT}\n[[stimulus]]\ninput = \"plant.speed\"\nkind = \"constant\"\nvalue = 1.0\n"
+        ),
+    );
+    assert!(e.contains("is not an input"), "{e}");
+    let e = error_of("syntax", &format!("{PLANT}\n[record\n"));
+    assert!(e.contains("syntax.toml:9:"), "{e}");
+    let e = error_of(
+        "key",
+        &format!(
+            "{PLANT}\n[[stimulus]]\ninput = \"plant.valve_command\"\nkind = \"prbs\"\nlevels = [1.0, 2.0]\nregister = 40\nclock = 1\nseed = 1\n"
+        ),
+    );
+    assert!(e.contains("register"), "{e}");
+    let two = "[experiment]\nstop = 1.0\nstep = 0.01\n\n[[unit]]\nname = \"a\"\nfmu = \"../../target/fmu/fmi3/AirMotor.fmu\"\n\n[[unit]]\nname = \"b\"\nfmu = \"../../target/fmu/fmi3/SpeedController.fmu\"\n";
+    let e = error_of(
+        "inputs",
+        &format!("connections = [\"b.setpoint -> a.valve_command\"]\n{two}"),
+    );
+    assert!(e.contains("is not an output"), "{e}");
+    let e = error_of(
+        "types",
+        &format!("connections = [\"b.region -> a.valve_command\"]\n{two}"),
+    );
+    assert!(e.contains("types differ"), "{e}");
+    let e = error_of(
+        "param",
+        &format!("{PLANT}parameters = {{ inertia = \"heavy\" }}\n"),
+    );
+    assert!(e.contains("inertia") && e.contains("Float64"), "{e}");
+}
