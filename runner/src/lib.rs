@@ -4,6 +4,7 @@
 //! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
 //! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
 
+pub mod identify;
 pub mod import;
 pub mod master;
 pub mod record;
@@ -11,3 +12,4 @@ pub mod run;
 pub mod scenario;
 pub mod simulate;
 pub mod unit;
+pub mod validate;

@@ -1,0 +1,11 @@
+//! System identification from input/output data, whatever its source (a scenario's
+//! recording or a measured CSV): ARX by least squares (QR/SVD), order selection, ARMAX and
+//! OE by prediction-error minimisation, and RLS with forgetting in a numerically safe form.
+
+pub mod data;
+pub mod model;
+
+/// Why a model could not be identified (said in words: which model, what went wrong).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct IdentifyError(pub String);
