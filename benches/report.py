@@ -1,9 +1,12 @@
 """Writes BENCHMARKS.md from one benchmark session: criterion's medians for
-fmu/benches/do_step.rs (target/criterion/**/new/estimates.json) and the JSON of
-benches/fmpy_prbs.py, with the machine they ran on. Run by benches/run.sh; refuses criterion
-results older than --since (the session's start), so both sides come from the same session.
+fmu/benches/do_step.rs and runner/benches/master.rs (target/criterion/**/new/estimates.json),
+the JSON of benches/fmpy_prbs.py, and for the Runner section the JSON of
+benches/fmpy_runner.py and benches/startup.py, with the machine they ran on. Run by
+benches/run.sh; refuses results older than --since (the session's start), so every figure
+comes from the same session.
 
-Usage: ``python benches/report.py --fmpy FMPY.json --criterion DIR --since EPOCH [--out FILE]``
+Usage: ``python benches/report.py --fmpy FMPY.json --criterion DIR --since EPOCH
+[--runner-fmpy FMPY_RUNNER.json --startup STARTUP.json] [--out FILE]``
 """
 
 from __future__ import annotations
@@ -23,6 +26,18 @@ GOAL = 10_000  # real-time factor the project asks for
 # criterion benchmark id -> folder under target/criterion
 DO_STEP = "fmi2DoStep/AirMotor/10ms"
 PRBS = {"AirMotor": "prbs_1000x10ms/AirMotor", "AirMotorServo": "prbs_1000x10ms/AirMotorServo"}
+
+# runner/benches/master.rs
+RUNNER_CSV = "master_trivial_1e6/csv_every_step"
+RUNNER_DECIMATED = "master_trivial_1e6/csv_decimated_1000"
+RUNNER_AIRMOTOR = "master_airmotor/prbs_1000x10ms_csv_every_step"
+RUNNER_STARTUP = {m: f"startup_open_instantiate_initialise/{m}" for m in ("Trivial", "AirMotor")}
+RUNNER_STEPS = 1_000_000  # steps of the two Trivial experiments
+# The runner's goals (the issue's): steps per second, start-up, and speed-up over FMPy.
+GOAL_CSV_STEPS_PER_S = 5e6
+GOAL_DECIMATED_STEPS_PER_S = 20e6
+GOAL_STARTUP_S = 5e-3
+GOAL_FMPY_RATIO = 100.0
 
 FMPY_LABELS = {
     "simulate_fmu": "`fmpy.simulate_fmu(<.fmu>, input=...)`, whole call",
@@ -61,6 +76,132 @@ def criterion_median(directory: Path, bench_id: str, since: float) -> float:
     sys.exit(f"no criterion estimates for {bench_id} under {directory}")
 
 
+def load_json(path: Path, since: float) -> dict:
+    if path.stat().st_mtime < since:
+        sys.exit(f"{path} predates this session: rerun benches/run.sh")
+    return json.loads(path.read_text())
+
+
+def goal(ok: bool) -> str:
+    return "met" if ok else "**NOT met**"
+
+
+def fmt_rate(per_s: float) -> str:
+    return f"{per_s / 1e6:.2f} M" if per_s >= 1e6 else f"{per_s / 1e3:.0f} k"
+
+
+def runner_section(criterion: Path, since: float, fmpy: dict, startup: dict, bare_air_motor: float) -> list[str]:
+    """The Runner section: master cost per step, start-up, and FMPy on the same experiments."""
+    csv = criterion_median(criterion, RUNNER_CSV, since)
+    decimated = criterion_median(criterion, RUNNER_DECIMATED, since)
+    air_motor = criterion_median(criterion, RUNNER_AIRMOTOR, since)
+    library = {m: criterion_median(criterion, b, since) for m, b in RUNNER_STARTUP.items()}
+    samples, decimation = fmpy["prbs_samples"], fmpy["decimation"]
+    csv_step, decimated_step, air_step = csv / RUNNER_STEPS, decimated / RUNNER_STEPS, air_motor / samples
+    cli = startup["commands"]
+    fmpy_trivial = {k: v["median_s"] / fmpy["trivial_steps"] for k, v in fmpy["trivial"].items()}
+    fmpy_air = {k: v["median_s"] / samples for k, v in fmpy["airmotor"].items()}
+    fmpy_start = {k: v["median_s"] for k, v in fmpy["startup"].items()}
+    csv_rate, decimated_rate = 1 / csv_step, 1 / decimated_step
+
+    lines = [
+        "",
+        "## Runner (`airmotor`): master cost per step and start-up",
+        "",
+        "The co-simulation master of `runner/` (what `airmotor run` and `airmotor simulate` execute)",
+        "through its library API, in-process, on imported `.fmu` archives (criterion,",
+        "`runner/benches/master.rs`): instantiation (`FmuUnit::new`), `Plan::new`, `Plan::run`",
+        "(initialisation; per step: the input's signal evaluated and set, `fmi2DoStep`, the outputs",
+        "read, a CSV row formatted and written through a 64 KiB buffer when one is due;",
+        "termination) and the instance freed. Creating the CSV file and its final flush, fsync and",
+        "rename happen once per file and are left out. Trivial is the C test FMU",
+        "`tests/c_fmus/Trivial` (FMI 2.0, `y = u`, nothing else), so its figures are the runner's own",
+        "cost: `u` driven by `n % 1000` at step n, `y` recorded. AirMotor is the FMI 2 FMU on the PRBS",
+        "above, its six Float64 outputs recorded every step.",
+        "",
+        "| experiment | median | per step | steps/s | goal |",
+        "|---|---:|---:|---:|---|",
+        f"| Trivial, {RUNNER_STEPS:,} steps of 1 ms, a CSV row every step | {fmt_time(csv)} | {fmt_time(csv_step)}"
+        f" | {fmt_rate(csv_rate)} | >= {fmt_rate(GOAL_CSV_STEPS_PER_S)}: {goal(csv_rate >= GOAL_CSV_STEPS_PER_S)} |",
+        f"| Trivial, {RUNNER_STEPS:,} steps of 1 ms, every {decimation}th point recorded | {fmt_time(decimated)}"
+        f" | {fmt_time(decimated_step)} | {fmt_rate(decimated_rate)}"
+        f" | >= {fmt_rate(GOAL_DECIMATED_STEPS_PER_S)}: {goal(decimated_rate >= GOAL_DECIMATED_STEPS_PER_S)} |",
+        f"| AirMotor, {samples}-sample PRBS at 10 ms, a CSV row every step | {fmt_time(air_motor)}"
+        f" | {fmt_time(air_step)} | {fmt_rate(1 / air_step)} | - |",
+        "",
+        f"On AirMotor the master adds {fmt_time(max(air_motor - bare_air_motor, 0.0) / samples)} per step to the bare",
+        f"FMI loop of the first table ({fmt_time(bare_air_motor)} for the same experiment: one output read,",
+        "nothing recorded, no archive).",
+        "",
+        f"| start-up (goal < {GOAL_STARTUP_S * 1e3:g} ms) | Trivial | AirMotor |",
+        "|---|---:|---:|",
+    ]
+
+    def startup_cell(seconds: float) -> str:
+        return f"{fmt_time(seconds)}, {goal(seconds < GOAL_STARTUP_S)}"
+
+    for label, trivial, air in [
+        (
+            "library: `Fmu::open` (unzip, parse, load) + instantiate + initialise + terminate + free",
+            library["Trivial"],
+            library["AirMotor"],
+        ),
+        (
+            "process: `airmotor run` on a one-step scenario (writes results.csv, summary.json)",
+            cli["airmotor_run/Trivial"]["median_s"],
+            cli["airmotor_run/AirMotor"]["median_s"],
+        ),
+        (
+            "process: `airmotor simulate FMU --stop-time H --step-size H`",
+            cli["airmotor_simulate/Trivial"]["median_s"],
+            cli["airmotor_simulate/AirMotor"]["median_s"],
+        ),
+    ]:
+        lines.append(f"| {label} | {startup_cell(trivial)} | {startup_cell(air)} |")
+    lines += [
+        "",
+        "AirMotor's archive holds a 1 MB shared library, deflated: inflating it is most of its",
+        f"start-up. Processes timed with {startup['tool']} (`benches/startup.py`, release build, median",
+        f"of {next(iter(cli.values()))['runs']} runs after {startup['warmup']} warm-up runs).",
+        "",
+        "### Runner against FMPy",
+        "",
+        f"FMPy on the same experiments (`benches/fmpy_runner.py`; Trivial over {fmpy['trivial_steps']:,} steps, costs",
+        "per step compared). FMPy's co-simulation communication step is its output interval, so its",
+        f"decimated figure is a hand-written `FMU2Slave` loop keeping every {decimation}th value.",
+        "",
+        f"| experiment | runner | FMPy | FMPy / runner | goal >= {GOAL_FMPY_RATIO:g}x |",
+        "|---|---:|---|---:|---|",
+    ]
+    rows = [
+        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu`, result in memory", fmpy_trivial["simulate_fmu"]),
+        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu` + `write_csv`", fmpy_trivial["simulate_fmu_write_csv"]),
+        ("Trivial, per step, decimated", decimated_step, "`FMU2Slave` loop", fmpy_trivial["fmu2slave_loop_decimated_1000"]),
+        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu`, every output", fmpy_air["simulate_fmu"]),
+        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu` + `write_csv`", fmpy_air["simulate_fmu_write_csv"]),
+        ("start-up in-process, Trivial", library["Trivial"], "extract, read, instantiate, initialise, free",
+         fmpy_start["open_instantiate_initialise/Trivial"]),
+        ("start-up in-process, AirMotor", library["AirMotor"], "extract, read, instantiate, initialise, free",
+         fmpy_start["open_instantiate_initialise/AirMotor"]),
+        ("start-up process, one step, Trivial", cli["airmotor_simulate/Trivial"]["median_s"], "`fmpy simulate`",
+         cli["fmpy_simulate/Trivial"]["median_s"]),
+        ("start-up process, one step, AirMotor", cli["airmotor_simulate/AirMotor"]["median_s"], "`fmpy simulate`",
+         cli["fmpy_simulate/AirMotor"]["median_s"]),
+    ]  # fmt: skip
+    for label, ours, how, theirs in rows:
+        ratio = theirs / ours
+        lines.append(
+            f"| {label} | {fmt_time(ours)} | {how}: {fmt_time(theirs)} | {ratio:,.1f}x | {goal(ratio >= GOAL_FMPY_RATIO)} |"
+        )
+    lines += [
+        "",
+        f"FMPy {fmpy['fmpy']}, Python {fmpy['python']}: medians of {fmpy['trivial']['simulate_fmu']['runs']} runs"
+        f" (Trivial) and {fmpy['airmotor']['simulate_fmu']['runs']} runs (AirMotor, in-process start-up) after"
+        " one warm-up run.",
+    ]
+    return lines
+
+
 def fmt_time(seconds: float) -> str:
     if seconds < 1e-6:
         return f"{seconds * 1e9:.1f} ns"
@@ -74,19 +215,21 @@ def main() -> None:
     parser.add_argument("--fmpy", type=Path, required=True)
     parser.add_argument("--criterion", type=Path, required=True)
     parser.add_argument("--since", type=float, required=True, help="session start (Unix time)")
+    parser.add_argument("--runner-fmpy", type=Path, help="benches/fmpy_runner.py's JSON (Runner section)")
+    parser.add_argument("--startup", type=Path, help="benches/startup.py's JSON (Runner section)")
     parser.add_argument("--out", type=Path, default=ROOT / "BENCHMARKS.md")
     args = parser.parse_args()
 
-    fmpy = json.loads(args.fmpy.read_text())
-    if args.fmpy.stat().st_mtime < args.since:
-        sys.exit(f"{args.fmpy} predates this session: rerun benches/run.sh")
+    fmpy = load_json(args.fmpy, args.since)
+    if (args.runner_fmpy is None) != (args.startup is None):
+        sys.exit("--runner-fmpy and --startup go together")
     samples, h = fmpy["samples"], fmpy["step_s"]
     simulated = samples * h
 
     one_step = criterion_median(args.criterion, DO_STEP, args.since)
     rust = {m: criterion_median(args.criterion, b, args.since) for m, b in PRBS.items()}
 
-    dirty = command("git", "status", "--porcelain", "--", "fmu", "modelDescription")
+    dirty = command("git", "status", "--porcelain", "--", "fmu", "modelDescription", "runner", "tests/c_fmus")
     commit = command("git", "rev-parse", "--short", "HEAD") + (" + uncommitted changes" if dirty not in ("", "unknown") else "")
     lines = [
         "<!-- BENCHMARKS.md: written by benches/run.sh (benches/report.py) from one benchmark session;",
@@ -149,8 +292,15 @@ def main() -> None:
         "FMPy's figures include the Python interpreter in the loop (ctypes calls, input",
         "interpolation and recording), which is what the ratios measure; `simulate_fmu` adds",
         "unzipping, XML parsing and library loading per call.",
+    ]
+    if args.runner_fmpy is not None:
+        runner = load_json(args.runner_fmpy, args.since)
+        startup = load_json(args.startup, args.since)
+        lines += runner_section(args.criterion, args.since, runner, startup, rust["AirMotor"])
+    lines += [
         "",
-        "Reproduce: `bash benches/run.sh` (needs `.venv` from `scripts/test.sh`; about 2 minutes).",
+        "Reproduce: `bash benches/run.sh` (needs `.venv` from `scripts/test.sh`, and hyperfine for",
+        "the process start-up figures if installed; about 3 minutes).",
         "",
     ]
     args.out.write_text("\n".join(lines))

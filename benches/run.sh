@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every benchmark in one session and writes BENCHMARKS.md: the FMUs are rebuilt, criterion
-# runs fmu/benches/do_step.rs (short runs: the machine is small and shared), FMPy runs the same
-# experiments (benches/fmpy_prbs.py), and benches/report.py writes the figures with the machine.
+# runs fmu/benches/do_step.rs and runner/benches/master.rs (short runs: the machine is small and
+# shared), FMPy runs the same experiments (benches/fmpy_prbs.py, benches/fmpy_runner.py), the
+# command-line start-up of airmotor and fmpy is timed (benches/startup.py, with hyperfine if it
+# is installed), and benches/report.py writes the figures with the machine.
 # Needs .venv (created by scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -16,6 +18,12 @@ mkdir -p "$TARGET/bench"
 
 cargo xtask fmu
 cargo bench -p airmotor-fmu --bench do_step -- --warm-up-time 1 --measurement-time 3
+# Also packages the Trivial C FMU (under $TARGET/release/build/airmotor-tests-*/) for FMPy.
+cargo bench -p airmotor-runner --bench master -- --warm-up-time 1 --measurement-time 3
+cargo build --release -p airmotor-runner
 .venv/bin/python benches/fmpy_prbs.py --json "$TARGET/bench/fmpy_prbs.json"
+.venv/bin/python benches/fmpy_runner.py --json "$TARGET/bench/fmpy_runner.json"
+AIRMOTOR_BIN="$TARGET/release/airmotor" .venv/bin/python benches/startup.py --json "$TARGET/bench/startup.json"
 .venv/bin/python benches/report.py --fmpy "$TARGET/bench/fmpy_prbs.json" \
+    --runner-fmpy "$TARGET/bench/fmpy_runner.json" --startup "$TARGET/bench/startup.json" \
     --criterion "$TARGET/criterion" --since "$SINCE"

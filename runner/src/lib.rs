@@ -4,6 +4,8 @@
 //! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
 //! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
 
+pub mod criteria;
+pub mod csv;
 pub mod identify;
 pub mod import;
 pub mod master;

@@ -1,12 +1,18 @@
 //! `airmotor`: the command line of the runner. Exit status 0 when all went well, 1 when a
 //! criterion failed, 2 for an error (one line on stderr).
 
+use airmotor_runner::identify::data::from_csv;
+use airmotor_runner::identify::model::LinearModel;
+use airmotor_runner::identify::spec::ModelSpec;
+use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Log};
+use airmotor_runner::record::write_atomic;
 use airmotor_runner::run::run_scenario;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
+use airmotor_runner::validate::predict::Mode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -54,6 +60,66 @@ enum Command {
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
     },
+    /// Identify linear models from input/output data in a CSV file, and validate them.
+    Identify {
+        /// The CSV file (header row; `time` optional).
+        data: PathBuf,
+        /// Input column.
+        #[arg(long)]
+        input: String,
+        /// Output column.
+        #[arg(long)]
+        output: String,
+        /// A model, `KIND:key=value,...` (repeatable): arx, armax, oe, rls, arx-orders.
+        #[arg(long = "model", value_name = "SPEC", required = true)]
+        models: Vec<String>,
+        /// Fraction of the samples for estimation; the rest tests.
+        #[arg(long, default_value_t = 0.5)]
+        split: f64,
+        /// Scale input and output to [-1, 1] (the scaling is stored in the model).
+        #[arg(long)]
+        normalize: bool,
+        /// Remove the means of the estimation set.
+        #[arg(long)]
+        remove_offset: bool,
+        /// Keep only samples whose output lies in LOW:HIGH (an operating region).
+        #[arg(long, value_name = "LOW:HIGH")]
+        select_output: Option<String>,
+        /// Only rows with time >= T.
+        #[arg(long)]
+        from: Option<f64>,
+        /// Only rows with time <= T.
+        #[arg(long)]
+        to: Option<f64>,
+        /// Lags of the correlation tests.
+        #[arg(long, default_value_t = 20)]
+        lags: usize,
+        /// Write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Save each model as DIR/<name>.json (for `airmotor predict`).
+        #[arg(long, value_name = "DIR")]
+        save_models: Option<PathBuf>,
+    },
+    /// Predict with a saved model on new data, one step ahead or free run.
+    Predict {
+        /// A model saved by `identify --save-models`.
+        model: PathBuf,
+        /// The CSV file.
+        data: PathBuf,
+        /// Input column.
+        #[arg(long)]
+        input: String,
+        /// Output column (measured, for the fit).
+        #[arg(long)]
+        output: String,
+        /// `osa` (one step ahead) or `free-run`.
+        #[arg(long, default_value = "free-run")]
+        mode: String,
+        /// Write time, measured and predicted output here.
+        #[arg(long)]
+        output_file: Option<PathBuf>,
+    },
     /// Run a scenario file.
     Run {
         /// The scenario (TOML).
@@ -68,6 +134,95 @@ fn info(path: &std::path::Path) -> Result<()> {
     let fmu = Fmu::open(path)?;
     print!("{}", airmotor_runner::simulate::describe(&fmu));
     Ok(())
+}
+
+/// `airmotor identify`.
+#[allow(clippy::too_many_arguments)]
+fn identify(
+    data: &Path,
+    input: &str,
+    output: &str,
+    models: &[String],
+    options: StudyOptions,
+    select: Option<&str>,
+    window: (Option<f64>, Option<f64>),
+    json: Option<&Path>,
+    save: Option<&Path>,
+) -> Result<u8> {
+    let specs = models
+        .iter()
+        .map(|m| ModelSpec::parse(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut dataset = from_csv(data, input, output, window)?;
+    if let Some(range) = select {
+        let (low, high) = range
+            .split_once(':')
+            .with_context(|| format!("--select-output {range}: write LOW:HIGH"))?;
+        let low: f64 = low
+            .trim()
+            .parse()
+            .with_context(|| format!("--select-output {range}: {low} is not a number"))?;
+        let high: f64 = high
+            .trim()
+            .parse()
+            .with_context(|| format!("--select-output {range}: {high} is not a number"))?;
+        dataset = dataset.select_output_range(low, high);
+    }
+    let report = study::run(&dataset, &specs, &options)?;
+    print!("{}", study::table(&report));
+    if let Some(path) = json {
+        write_atomic(path, &serde_json::to_vec_pretty(&report)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(dir) = save {
+        for m in &report.models {
+            let path = dir.join(format!("{}.json", m.name));
+            write_atomic(&path, &serde_json::to_vec_pretty(&m.model)?)
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+    }
+    Ok(0)
+}
+
+/// `airmotor predict`.
+fn predict(
+    model: &Path,
+    data: &Path,
+    input: &str,
+    output: &str,
+    mode: &str,
+    out: Option<&Path>,
+) -> Result<u8> {
+    let text =
+        std::fs::read_to_string(model).with_context(|| format!("reading {}", model.display()))?;
+    let model: LinearModel = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a model saved by `airmotor identify --save-models`",
+            model.display()
+        )
+    })?;
+    let mode = match mode {
+        "osa" => Mode::OneStep,
+        "free-run" | "mpo" => Mode::FreeRun,
+        other => anyhow::bail!("--mode {other}: use osa or free-run"),
+    };
+    let dataset = from_csv(data, input, output, (None, None))?;
+    let prediction = airmotor_runner::validate::predict::predict(&model, &dataset, mode);
+    let m =
+        airmotor_runner::validate::metrics::metrics(&dataset.y, &prediction.yhat, &prediction.used);
+    println!(
+        "{} samples: fit {:.2} %, RMSE {:.6}, MSE {:.6e}",
+        m.n, m.fit_percent, m.rmse, m.mse
+    );
+    if let Some(path) = out {
+        let mut text = String::from("\"measured\",\"predicted\"\n");
+        for (y, p) in dataset.y.iter().zip(&prediction.yhat) {
+            text.push_str(&format!("{y},{p}\n"));
+        }
+        write_atomic(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(0)
 }
 
 fn main() -> ExitCode {
@@ -106,6 +261,47 @@ fn main() -> ExitCode {
                 })
                 .map_err(anyhow::Error::from)
         }
+        Command::Identify {
+            data,
+            input,
+            output,
+            models,
+            split,
+            normalize,
+            remove_offset,
+            select_output,
+            from,
+            to,
+            lags,
+            json,
+            save_models,
+        } => {
+            let options = StudyOptions {
+                split: *split,
+                normalize: *normalize,
+                remove_offset: *remove_offset,
+                lags: *lags,
+            };
+            identify(
+                data,
+                input,
+                output,
+                models,
+                options,
+                select_output.as_deref(),
+                (*from, *to),
+                json.as_deref(),
+                save_models.as_deref(),
+            )
+        }
+        Command::Predict {
+            model,
+            data,
+            input,
+            output,
+            mode,
+            output_file,
+        } => predict(model, data, input, output, mode, output_file.as_deref()),
         Command::Run { scenario, out } => {
             let stem = scenario
                 .file_stem()
@@ -128,7 +324,23 @@ fn main() -> ExitCode {
                     if let Some(t) = &s.outcome.terminated_by {
                         eprintln!("terminated early by {t}");
                     }
-                    0
+                    for m in s.identify.values() {
+                        eprintln!(
+                            "identified {}: test fit OSA {:.1} %, MPO {:.1} %, linear tests {}",
+                            m.name,
+                            m.test.osa.fit_percent,
+                            m.test.mpo.fit_percent,
+                            if m.linear_tests_pass { "pass" } else { "fail" }
+                        );
+                    }
+                    for c in &s.criteria {
+                        let verdict = if c.pass { "pass" } else { "FAIL" };
+                        eprintln!(
+                            "{verdict}: {} (measured {} {} {})",
+                            c.name, c.measured, c.op, c.bound
+                        );
+                    }
+                    if s.passed { 0 } else { 1 }
                 })
         }
     };

@@ -136,6 +136,15 @@ struct Wiring {
     output_values: Vec<f64>,
 }
 
+/// Where a recorded column's value comes from.
+#[derive(Debug, Clone, Copy)]
+enum Column {
+    /// Output slot `slot` of unit `unit`.
+    Port { unit: usize, slot: usize },
+    /// Drive number `k`, evaluated at the row's point.
+    Drive(usize),
+}
+
 #[derive(Debug, Clone, Copy)]
 enum Source {
     /// Output slot `slot` of unit `unit` (index into its `output_values`).
@@ -151,8 +160,8 @@ pub struct Plan {
     order: Vec<usize>,
     wiring: Vec<Wiring>,
     drives: Vec<Signal>,
-    /// Per recorded column: (unit, slot in its outputs).
-    columns: Vec<(usize, usize)>,
+    /// Per recorded column: where its value comes from.
+    columns: Vec<Column>,
     decimation: u64,
 }
 
@@ -286,6 +295,7 @@ impl Plan {
             });
             w.input_values.push(0.0);
         }
+        let driven_by: Vec<PortRef> = drives.iter().map(|d| d.target).collect();
         let mut signals = Vec::new();
         for (k, d) in drives.into_iter().enumerate() {
             let w = &mut wiring[d.target.unit];
@@ -294,9 +304,17 @@ impl Plan {
             w.input_values.push(0.0);
             signals.push(d.signal);
         }
+        // An input driven by a stimulus is recorded as the value applied from that point on
+        // (input and output then line up for identification); anything else is read back.
         let columns = record
             .iter()
-            .map(|&r| (r.unit, slot(&mut wiring, r)))
+            .map(|&r| match driven_by.iter().position(|&d| d == r) {
+                Some(k) => Column::Drive(k),
+                None => Column::Port {
+                    unit: r.unit,
+                    slot: slot(&mut wiring, r),
+                },
+            })
             .collect();
         Ok(Plan {
             grid,
@@ -379,13 +397,18 @@ impl Plan {
         Ok(())
     }
 
-    fn record(&self, sink: &mut dyn Sink, t: f64, row: &mut Vec<f64>) -> Result<(), MasterError> {
+    fn record(
+        &self,
+        sink: &mut dyn Sink,
+        n: u64,
+        t: f64,
+        row: &mut Vec<f64>,
+    ) -> Result<(), MasterError> {
         row.clear();
-        row.extend(
-            self.columns
-                .iter()
-                .map(|&(u, s)| self.wiring[u].output_values[s]),
-        );
+        row.extend(self.columns.iter().map(|c| match *c {
+            Column::Port { unit, slot } => self.wiring[unit].output_values[slot],
+            Column::Drive(k) => (self.drives[k])(n, t),
+        }));
         sink.row(t, row)?;
         Ok(())
     }
@@ -419,7 +442,7 @@ impl Plan {
             self.read_outputs(units, u, t0)?;
         }
         let mut row = Vec::with_capacity(self.columns.len());
-        self.record(sink, t0, &mut row)?;
+        self.record(sink, 0, t0, &mut row)?;
         let mut outcome = RunOutcome {
             steps: 0,
             rows: 1,
@@ -466,20 +489,20 @@ impl Plan {
             match ended {
                 None => {
                     if (n + 1) % self.decimation == 0 || n + 1 == steps {
-                        self.record(sink, time, &mut row)?;
+                        self.record(sink, n + 1, time, &mut row)?;
                         outcome.rows += 1;
                         outcome.end_time = time;
                     }
                 }
                 Some((u, StepOutcome::Terminated { time })) => {
-                    self.record(sink, time, &mut row)?;
+                    self.record(sink, n + 1, time, &mut row)?;
                     outcome.rows += 1;
                     outcome.end_time = time;
                     outcome.terminated_by = Some(format!("{} at t = {time}", units[u].name()));
                     break;
                 }
                 Some((u, StepOutcome::Discarded { time })) => {
-                    self.record(sink, time, &mut row)?;
+                    self.record(sink, n + 1, time, &mut row)?;
                     return Err(MasterError::Discarded {
                         unit: units[u].name().to_owned(),
                         time,

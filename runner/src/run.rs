@@ -1,10 +1,16 @@
 //! Running a scenario end to end: load and check it, step the units, write the results
 //! (`results.csv`, `summary.json`) atomically, and return the summary as data.
 
+use crate::criteria::{CriterionResult, Signal, check, signal_check};
+use crate::identify::data::Dataset;
+use crate::identify::spec::ModelSpec;
+use crate::identify::study::{self, ModelReport, OrderTable, StudyOptions};
 use crate::import::{Log, Status};
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::{CsvSink, write_atomic};
+use crate::scenario::IdentifySpec;
 use crate::scenario::{Loader, Scenario, ScenarioError};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -17,6 +23,17 @@ pub enum RunError {
     /// The run could not be planned or a unit failed.
     #[error(transparent)]
     Master(#[from] MasterError),
+    /// An identification failed.
+    #[error("[[identify]] `{name}`: {message}")]
+    Identify {
+        /// The section's name.
+        name: String,
+        /// What failed.
+        message: String,
+    },
+    /// A criterion cannot be evaluated.
+    #[error(transparent)]
+    Criterion(#[from] crate::criteria::CriterionError),
     /// A result file could not be written.
     #[error("{path}: {source}", path = .path.display())]
     Io {
@@ -72,6 +89,14 @@ pub struct Summary {
     pub columns: Vec<String>,
     /// Log message counts.
     pub log: LogCounts,
+    /// Identified models by name.
+    pub identify: BTreeMap<String, ModelReport>,
+    /// Order-selection tables.
+    pub order_selection: Vec<OrderTable>,
+    /// Criteria and their outcome.
+    pub criteria: Vec<CriterionResult>,
+    /// Whether every criterion passed.
+    pub passed: bool,
 }
 
 /// A finished run: its summary and the recorded rows (time first).
@@ -159,9 +184,130 @@ pub fn run_loaded(
         results: results.to_owned(),
         columns,
         log,
+        identify: BTreeMap::new(),
+        order_selection: Vec::new(),
+        criteria: Vec::new(),
+        passed: true,
     };
+    let mut summary = summary;
+    for spec in &scenario.spec.identify {
+        let (models, tables) = identify(spec, &summary.columns, &rows)?;
+        for m in models {
+            if summary.identify.contains_key(&m.name) {
+                return Err(RunError::Identify {
+                    name: spec.name.clone(),
+                    message: format!("two models are named `{}`", m.name),
+                });
+            }
+            summary.identify.insert(m.name.clone(), m);
+        }
+        summary.order_selection.extend(tables);
+    }
+    let value = serde_json::to_value(&summary).unwrap_or_default();
+    for (i, c) in scenario.spec.criteria.iter().enumerate() {
+        let name = c
+            .name
+            .clone()
+            .or_else(|| c.check.clone())
+            .unwrap_or_else(|| {
+                format!(
+                    "{} of {}",
+                    c.metric.as_deref().unwrap_or("?"),
+                    c.signal.as_deref().unwrap_or("?")
+                )
+            });
+        let result = match (&c.check, &c.signal) {
+            (Some(text), None) => check(&value, &name, text)?,
+            (None, Some(signal)) => {
+                let col = summary
+                    .columns
+                    .iter()
+                    .position(|n| n == signal)
+                    .ok_or_else(|| crate::criteria::CriterionError {
+                        name: name.clone(),
+                        message: format!(
+                            "`{signal}` is not recorded; add it to [record] variables"
+                        ),
+                    })?;
+                let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+                let values: Vec<f64> = rows.iter().map(|r| r[col + 1]).collect();
+                signal_check(
+                    c,
+                    &name,
+                    &Signal {
+                        time: &time,
+                        values: &values,
+                    },
+                )?
+            }
+            _ => {
+                return Err(RunError::Criterion(crate::criteria::CriterionError {
+                    name: format!("#{}", i + 1),
+                    message: "give either `check = \"PATH OP VALUE\"` or `signal` with `metric`, `target`, `op` and `bound`".into(),
+                }));
+            }
+        };
+        summary.passed &= result.pass;
+        summary.criteria.push(result);
+    }
     let json_path = out_dir.join("summary.json");
     let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     write_atomic(&json_path, &json).map_err(io(&json_path))?;
     Ok(Finished { summary, rows })
+}
+
+/// Runs one `[[identify]]` section on the recorded rows.
+fn identify(
+    spec: &IdentifySpec,
+    columns: &[String],
+    rows: &[Vec<f64>],
+) -> Result<(Vec<ModelReport>, Vec<OrderTable>), RunError> {
+    let fail = |message: String| RunError::Identify {
+        name: spec.name.clone(),
+        message,
+    };
+    let column = |name: &str| {
+        columns
+            .iter()
+            .position(|c| c == name)
+            .map(|i| i + 1)
+            .ok_or_else(|| fail(format!("`{name}` is not recorded")))
+    };
+    let (u, y) = (
+        column(spec.input.get_ref())?,
+        column(spec.output.get_ref())?,
+    );
+    let keep: Vec<&Vec<f64>> = rows
+        .iter()
+        .filter(|r| {
+            spec.from.is_none_or(|f| r[0] >= f - 1e-9) && spec.to.is_none_or(|t| r[0] <= t + 1e-9)
+        })
+        .collect();
+    let mut data = Dataset::new(
+        keep.iter().map(|r| r[u]).collect(),
+        keep.iter().map(|r| r[y]).collect(),
+    )
+    .map_err(|e| fail(e.0))?;
+    if let Some([low, high]) = spec.select_output {
+        data = data.select_output_range(low, high);
+    }
+    let specs = spec
+        .models
+        .iter()
+        .map(|m| {
+            let mut parsed = ModelSpec::parse(m.get_ref()).map_err(|e| fail(e.0))?;
+            if !m.get_ref().contains("name=") {
+                parsed.name = format!("{}_{}", spec.name, parsed.name);
+            }
+            Ok(parsed)
+        })
+        .collect::<Result<Vec<_>, RunError>>()?;
+    let options = StudyOptions {
+        split: spec.split,
+        normalize: spec.normalize,
+        remove_offset: spec.remove_offset,
+        lags: spec.lags,
+    };
+    let report = study::run(&data, &specs, &options).map_err(|e| fail(e.0))?;
+    Ok((report.models, report.order_selection))
 }

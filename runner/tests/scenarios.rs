@@ -120,3 +120,56 @@ fn wrong_scenarios_are_refused_with_position_and_suggestion() {
     );
     assert!(e.contains("inertia") && e.contains("Float64"), "{e}");
 }
+
+#[test]
+fn a_failed_criterion_exits_with_status_1_and_shows_its_value() {
+    let dir = tempfile::Builder::new()
+        .prefix("scenario-")
+        .tempdir_in(root().join("scenarios"))
+        .expect("dir");
+    let file = dir.path().join("criteria.toml");
+    let text = format!(
+        "{PLANT}\n[[stimulus]]\ninput = \"plant.valve_command\"\nkind = \"constant\"\nvalue = 1000.0\n\n[[criteria]]\nname = \"impossible\"\nsignal = \"plant.speed\"\nmetric = \"steady_state_error\"\ntarget = 2000.0\nop = \"<=\"\nbound = 1.0\n\n[[criteria]]\ncheck = \"outcome.rows == 101\"\n"
+    );
+    std::fs::write(&file, text).expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_airmotor"))
+        .args([
+            "run",
+            file.to_str().expect("path"),
+            "--out",
+            dir.path().join("out").to_str().expect("path"),
+        ])
+        .output()
+        .expect("airmotor");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("FAIL: impossible (measured"), "{stderr}");
+    assert!(stderr.contains("pass: outcome.rows == 101"), "{stderr}");
+    let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).expect("summary");
+    assert!(summary.contains("\"passed\": false"));
+    // An error (not a failed criterion) is status 2 with one line.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_airmotor"))
+        .args(["run", "no-such-file.toml"])
+        .output()
+        .expect("airmotor");
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+}
+
+#[test]
+fn the_study_scenario_identifies_and_its_criteria_hold() {
+    let finished = run(&root().join("scenarios/study_linear.toml")).expect("study");
+    let s = &finished.summary;
+    assert_eq!(s.identify.len(), 6);
+    assert!(s.passed, "{:?}", s.criteria);
+    let low = &s.identify["low_armax"];
+    let medium = &s.identify["medium_armax"];
+    assert!(low.test.mpo.fit_percent < medium.test.mpo.fit_percent - 10.0);
+    assert_eq!(low.parameters.len(), 5);
+    assert!(
+        s.identify["low_rls"]
+            .rls
+            .as_ref()
+            .is_some_and(|r| r.trajectory.len() > 400)
+    );
+}

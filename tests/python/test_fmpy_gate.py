@@ -1,19 +1,29 @@
 """FMPy gate: our six packaged FMUs (FMI 2.0 and 3.0 x AirMotor, SpeedController,
-AirMotorServo) checked by an independent importer, FMPy.
+AirMotorServo) and the C test FMUs of the tests crate (Counter FMI 2.0, Integrator FMI 3.0,
+Trivial FMI 2.0) checked against an independent importer, FMPy.
 
-For every FMU:
-- ``fmpy.validation.validate_fmu`` reports no problem (XML schema and semantic rules);
-- ``fmpy.simulate_fmu`` with FMPy's own defaults runs, and logs no Error/Fatal message;
-- ``fmpy.simulate_fmu`` over the default experiment with an input signal (sampled at every
-  communication point, so interpolation is exact and there are no input events) gives the same
-  outputs, at the same times, as ``cargo xtask simulate`` (our Rust host) on the same input
-  CSV, to 1e-9 absolute + relative, with no Error message logged.
+For every one of our FMUs:
+- ``fmpy.validation.validate_fmu`` reports no problem (XML schema and semantic rules; the C
+  test FMUs too);
+- ``fmpy.simulate_fmu`` with FMPy's own defaults runs, and logs no Error/Fatal message.
+
+For every FMU, ours and the C ones, ``airmotor simulate`` (the runner's command line, the
+binary in ``$AIRMOTOR_BIN`` or else the newest of ``target/{debug,release}/airmotor``) and
+``fmpy.simulate_fmu`` on the same FMU and the same input CSV give the same numeric outputs
+(Float64, Int32 and Boolean), at the same times, to 1e-9 absolute + relative: over the default
+experiment with an input sampled at every communication point for our FMUs and Counter, and
+with an input table off the communication grid for Integrator and Trivial, so that both
+importers interpolate it linearly. With ``--start-value`` / ``start_values`` (Float64, Int32 and
+String) and ``--output-variable`` / ``output`` (outputs, inputs and parameters) the two agree
+as well, and the start values change the result.
 
 A last test makes sure the log check is not vacuous: an out-of-range input must reach FMPy's
 logger as an Error.
 
 No expected trajectory is written here: the physics is still being calibrated; the reference
-is always the other importer. The FMUs must have been built with ``cargo xtask fmu``.
+is always the other importer. Our FMUs must have been built with ``cargo xtask fmu``; the C
+test FMUs are packaged under ``target/*/build/airmotor-tests-*/out/fixtures/valid/`` by the
+Rust tests and benchmarks that use them (``cargo test --workspace --all-targets``).
 """
 
 from __future__ import annotations
@@ -32,8 +42,11 @@ ROOT = Path(__file__).resolve().parents[2]
 VERSIONS = ("fmi2", "fmi3")
 MODELS = ("AirMotor", "SpeedController", "AirMotorServo")
 CASES = [pytest.param(v, m, id=f"{v}-{m}") for v in VERSIONS for m in MODELS]
+# The C test FMUs of tests/c_fmus, by name: their FMI version.
+C_FMUS = {"Counter": "fmi2", "Integrator": "fmi3", "Trivial": "fmi2"}
+C_CASES = [pytest.param(name, id=f"{version}-{name}") for name, version in C_FMUS.items()]
 
-# Tolerance of the FMPy / xtask comparison: |a - b| <= ATOL + RTOL * |b|.
+# Tolerance of the FMPy / runner comparison: |a - b| <= ATOL + RTOL * |b|.
 RTOL = 1e-9
 ATOL = 1e-9
 # fmi2Status / fmi3Status: OK 0, Warning 1, Discard 2, Error 3, Fatal 4.
@@ -80,6 +93,40 @@ def _text(value) -> str:
     return "" if value is None else str(value)
 
 
+def c_fmu_path(name: str) -> Path:
+    """The newest packaged C test FMU (fmu_host::fixtures::c_fmu writes it); missing fails."""
+    pattern = f"*/build/airmotor-tests-*/out/fixtures/valid/{name}.fmu"
+    found = sorted(target_dir().glob(pattern), key=lambda p: p.stat().st_mtime, reverse=True)
+    if not found:
+        pytest.fail(
+            f"no {target_dir()}/{pattern}: the Rust tests and benchmarks package the C test FMUs;"
+            " run `cargo test --workspace --all-targets` first"
+        )
+    return found[0]
+
+
+def any_fmu_path(name: str, version: str) -> Path:
+    return c_fmu_path(name) if name in C_FMUS else fmu_path(version, name)
+
+
+def runner_binary() -> Path:
+    """`airmotor`: $AIRMOTOR_BIN if set, else the newest of the debug and release builds."""
+    explicit = os.environ.get("AIRMOTOR_BIN")
+    if explicit:
+        path = Path(explicit)
+        if not path.is_file():
+            pytest.fail(f"AIRMOTOR_BIN={explicit} is not a file")
+        return path
+    built = [target_dir() / profile / "airmotor" for profile in ("debug", "release")]
+    built = [p for p in built if p.is_file()]
+    if not built:
+        pytest.fail(
+            f"no {target_dir()}/{{debug,release}}/airmotor: build it with"
+            " `cargo build -p airmotor-runner` or set AIRMOTOR_BIN"
+        )
+    return max(built, key=lambda p: p.stat().st_mtime)
+
+
 def default_experiment(md) -> tuple[float, float, float]:
     exp = md.defaultExperiment
     assert exp is not None, "the FMU declares no DefaultExperiment"
@@ -106,6 +153,15 @@ def float_outputs(md) -> list[str]:
         for v in md.modelVariables
         if v.causality == "output" and v.type in ("Real", "Float64")
     ]
+
+
+# The types the runner exchanges and records as numbers (FMI 2 and FMI 3 names).
+NUMERIC_TYPES = ("Real", "Float64", "Integer", "Int32", "Enumeration", "Boolean")
+
+
+def numeric_outputs(md) -> list[str]:
+    """The outputs `airmotor simulate` records by default: every one that is not a String."""
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type in NUMERIC_TYPES]
 
 
 def staircase(n: int, levels: list[float]) -> np.ndarray:
@@ -177,10 +233,35 @@ def air_motor_servo_input(t: np.ndarray, h: float, md) -> np.ndarray:
     )
 
 
+def counter_input(t: np.ndarray, h: float, md) -> np.ndarray:
+    """`enabled` (a discrete Boolean) switching on communication points only: FMPy would add
+    a step at a switch between them, which the runner does not."""
+    rng = np.random.default_rng(SEED + 2)
+    return structured(t, {"enabled": prbs_hold(rng, len(t), 0.0, 1.0, 1)})
+
+
+def off_grid_input(name: str, seed: int):
+    """A continuous input on its own time base, 0.037 s apart (off the communication grid) and
+    past the stop time, so both importers interpolate it linearly at every communication point."""
+
+    def make(t: np.ndarray, h: float, md) -> np.ndarray:
+        rng = np.random.default_rng(seed)
+        dt = 0.037
+        table_t = t[0] + dt * np.arange(int(np.ceil((t[-1] - t[0]) / dt)) + 1)
+        assert table_t[-1] >= t[-1]
+        values = np.sin(2 * np.pi * 1.3 * table_t) + rng.normal(0.0, 0.2, len(table_t))
+        return structured(table_t, {name: values})
+
+    return make
+
+
 INPUTS = {
     "AirMotor": air_motor_input,
     "SpeedController": speed_controller_input,
     "AirMotorServo": air_motor_servo_input,
+    "Counter": counter_input,
+    "Integrator": off_grid_input("u", SEED + 3),
+    "Trivial": off_grid_input("u", SEED + 4),
 }
 
 
@@ -202,21 +283,40 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     return names, np.array(rows, dtype=float).reshape(len(rows), len(names))
 
 
-def xtask(*args: str) -> subprocess.CompletedProcess:
-    cargo = os.environ.get("CARGO", "cargo")
-    proc = subprocess.run(
-        [cargo, "xtask", *args],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+def runner(*args: str) -> subprocess.CompletedProcess:
+    """Runs `airmotor ARGS`; a non-zero exit fails the test with its output."""
+    command = [str(runner_binary()), *args]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600)
     if proc.returncode != 0:
         pytest.fail(
-            f"`cargo xtask {' '.join(args)}` exited with {proc.returncode}\n"
+            f"`{' '.join(command)}` exited with {proc.returncode}\n"
             f"stdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
         )
     return proc
+
+
+def as_float(column: np.ndarray) -> np.ndarray:
+    """An FMPy result column (float, int or bool) as float64."""
+    return np.asarray(column, dtype=np.float64)
+
+
+def assert_same_results(label: str, names: list[str], table: np.ndarray, result: np.ndarray, t: np.ndarray) -> None:
+    """Every runner column equals FMPy's at every row, at the expected times."""
+    assert names[0] == "time", f"{label}: the first column is {names[0]!r}, not time"
+    assert len(set(names)) == len(names), f"{label}: duplicate columns in {names}"
+    assert len(result) == len(t), f"{label}: FMPy recorded {len(result)} rows, expected {len(t)}"
+    assert table.shape[0] == len(t), f"{label}: the runner wrote {table.shape[0]} rows, expected {len(t)}"
+    np.testing.assert_allclose(result["time"], t, rtol=0, atol=1e-12, err_msg=f"{label}: FMPy times")
+    np.testing.assert_allclose(table[:, 0], t, rtol=0, atol=1e-12, err_msg=f"{label}: runner times")
+    for i, name in enumerate(names[1:], start=1):
+        assert name in result.dtype.names, f"{label}: FMPy did not record `{name}`"
+        np.testing.assert_allclose(
+            table[:, i],
+            as_float(result[name]),
+            rtol=RTOL,
+            atol=ATOL,
+            err_msg=f"{label}: `{name}` differs between airmotor simulate and FMPy",
+        )
 
 
 @pytest.mark.parametrize("version,model", CASES)
@@ -246,9 +346,18 @@ def test_simulate_fmu_with_fmpy_defaults(version: str, model: str) -> None:
         assert np.all(np.isfinite(result[name])), f"{name} has non-finite values"
 
 
-@pytest.mark.parametrize("version,model", CASES)
-def test_fmpy_and_xtask_simulate_agree(version: str, model: str, tmp_path: Path) -> None:
-    path = fmu_path(version, model)
+@pytest.mark.parametrize("name", C_CASES)
+def test_validate_c_fmu_reports_no_problem(name: str) -> None:
+    problems = validate_fmu(str(c_fmu_path(name)))
+    assert problems == [], "fmpy.validation.validate_fmu:\n" + "\n".join(map(str, problems))
+
+
+SIMULATE_CASES = CASES + [pytest.param(C_FMUS[name], name, id=f"{C_FMUS[name]}-{name}") for name in C_FMUS]
+
+
+@pytest.mark.parametrize("version,model", SIMULATE_CASES)
+def test_fmpy_and_runner_simulate_agree(version: str, model: str, tmp_path: Path) -> None:
+    path = any_fmu_path(model, version)
     md = read_model_description(str(path))
     start, stop, h = default_experiment(md)
     t = communication_points(start, stop, h)
@@ -268,34 +377,93 @@ def test_fmpy_and_xtask_simulate_agree(version: str, model: str, tmp_path: Path)
         logger=log,
     )
     assert log.errors() == [], f"Error messages logged under FMPy: {log.errors()}"
-    assert log.entries, "debug logging is on, yet the FMU sent FMPy's logger nothing"
+    if model not in C_FMUS:
+        assert log.entries, "debug logging is on, yet the FMU sent FMPy's logger nothing"
 
-    # Our host on the same FMU and the same table, over its own reading of the default experiment.
+    # The runner on the same FMU and the same table, over its own reading of the default
+    # experiment, recording its default: every numeric output.
     csv_in = tmp_path / "input.csv"
-    csv_out = tmp_path / "xtask.csv"
+    csv_out = tmp_path / "runner.csv"
     write_csv(csv_in, signals)
-    xtask("simulate", str(path), "--input", str(csv_in), "--output", str(csv_out))
+    runner("simulate", str(path), "--input-file", str(csv_in), "--output-file", str(csv_out))
     names, table = read_csv(csv_out)
 
-    outputs = float_outputs(md)
-    assert names[0] == "time"
-    assert len(set(names)) == len(names), f"duplicate columns in {names}"
-    assert set(names[1:]) == set(outputs), f"xtask wrote {names[1:]}, the Float64 outputs are {outputs}"
-
-    assert len(result) == len(t), f"FMPy recorded {len(result)} rows, expected {len(t)}"
-    assert table.shape[0] == len(t), f"xtask wrote {table.shape[0]} rows, expected {len(t)}"
-    np.testing.assert_allclose(result["time"], t, rtol=0, atol=1e-12, err_msg="FMPy times")
-    np.testing.assert_allclose(table[:, 0], t, rtol=0, atol=1e-12, err_msg="xtask times")
-    for i, name in enumerate(names[1:], start=1):
-        np.testing.assert_allclose(
-            table[:, i],
-            result[name],
-            rtol=RTOL,
-            atol=ATOL,
-            err_msg=f"{version}/{model}: `{name}` differs between xtask simulate and FMPy",
-        )
+    outputs = numeric_outputs(md)
+    assert set(names[1:]) == set(outputs), f"the runner wrote {names[1:]}, the numeric outputs are {outputs}"
+    assert_same_results(f"{version}/{model}", names, table, result, t)
     # The comparison means something only if the run is not flat.
-    assert any(np.ptp(result[n]) > 0 for n in outputs), "every output is constant over the run"
+    assert any(np.ptp(as_float(result[n])) > 0 for n in outputs), "every output is constant over the run"
+
+
+# start_values / --start-value, output / --output-variable: per FMU, the inputs driven, the
+# start values (Float64, Int32, String; inputs and parameters) and the variables recorded
+# (outputs, an input, a parameter), in the order the runner must write them.
+START_VALUE_CASES = {
+    "AirMotor": (
+        ["valve_command"],
+        {"inertia": 0.009, "supply_pressure": 5.5, "dead_band": 690.0},
+        ["speed", "chamber_pressure", "supply_pressure", "inertia"],
+    ),
+    "Counter": (["enabled"], {"period": 0.05, "label": "gate"}, ["x", "counter", "period", "enabled"]),
+    "Integrator": ([], {"h": 0.003, "k": 7, "u": -0.5, "name": "gate"}, ["n", "y", "k", "positive"]),
+}
+
+
+@pytest.mark.parametrize(
+    "version,model",
+    [
+        pytest.param("fmi2", "AirMotor", id="fmi2-AirMotor"),
+        pytest.param("fmi3", "AirMotor", id="fmi3-AirMotor"),
+        pytest.param("fmi2", "Counter", id="fmi2-Counter"),
+        pytest.param("fmi3", "Integrator", id="fmi3-Integrator"),
+    ],
+)
+def test_start_values_and_output_variables_agree_with_fmpy(version: str, model: str, tmp_path: Path) -> None:
+    path = any_fmu_path(model, version)
+    md = read_model_description(str(path))
+    start, stop, h = default_experiment(md)
+    t = communication_points(start, stop, h)
+    driven, start_values, output = START_VALUE_CASES[model]
+    for name in [*start_values, *output]:
+        variable(md, name)  # the FMU declares it
+    args = ["simulate", str(path)]
+    fmpy_input = None
+    if driven:
+        signals = INPUTS[model](t, h, md)
+        signals = structured(signals["time"], {n: signals[n] for n in driven})
+        csv_in = tmp_path / "input.csv"
+        write_csv(csv_in, signals)
+        args += ["--input-file", str(csv_in)]
+        fmpy_input = signals
+
+    log = LogCollector()
+    result = fmpy.simulate_fmu(
+        str(path),
+        start_time=start,
+        stop_time=stop,
+        output_interval=h,
+        input=fmpy_input,
+        start_values=start_values,
+        output=output,
+        debug_logging=True,
+        logger=log,
+    )
+    assert log.errors() == [], f"Error messages logged under FMPy: {log.errors()}"
+
+    outputs = [a for name in output for a in ("--output-variable", name)]
+    csv_out = tmp_path / "runner.csv"
+    starts = [a for name, value in start_values.items() for a in ("--start-value", f"{name}={value}")]
+    runner(*args, *outputs, *starts, "--output-file", str(csv_out))
+    names, table = read_csv(csv_out)
+    assert names == ["time", *output], f"the runner wrote {names}, asked for {output}"
+    assert_same_results(f"{version}/{model} with start values", names, table, result, t)
+
+    # The start values must matter: the same run without them differs.
+    default_out = tmp_path / "default.csv"
+    runner(*args, *outputs, "--output-file", str(default_out))
+    _, default = read_csv(default_out)
+    assert default.shape == table.shape
+    assert not np.allclose(default[:, 1:], table[:, 1:], rtol=RTOL, atol=ATOL), "the start values changed nothing"
 
 
 @pytest.mark.parametrize("version", VERSIONS)

@@ -26,13 +26,24 @@ impl Dataset {
     /// One experiment.
     pub fn new(u: Vec<f64>, y: Vec<f64>) -> Result<Dataset, DataError> {
         if u.len() != y.len() {
-            return Err(DataError(format!("input has {} samples, output {}", u.len(), y.len())));
+            return Err(DataError(format!(
+                "input has {} samples, output {}",
+                u.len(),
+                y.len()
+            )));
         }
         if let Some(i) = u.iter().chain(&y).position(|x| !x.is_finite()) {
-            return Err(DataError(format!("sample {} is not finite", i % u.len().max(1))));
+            return Err(DataError(format!(
+                "sample {} is not finite",
+                i % u.len().max(1)
+            )));
         }
         let n = u.len();
-        Ok(Dataset { u, y, segments: vec![0..n] })
+        Ok(Dataset {
+            u,
+            y,
+            segments: std::iter::once(0..n).collect(),
+        })
     }
 
     /// Several experiments joined end to end, each its own segment.
@@ -117,16 +128,29 @@ impl Dataset {
 /// The scaling that removes the mean.
 pub fn mean_removal(x: &[f64]) -> Scaling {
     let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
-    Scaling { offset: mean, scale: 1.0 }
+    Scaling {
+        offset: mean,
+        scale: 1.0,
+    }
 }
 
 /// The scaling that maps `[min, max]` onto `[-1, 1]` (a constant signal maps to 0).
 pub fn unit_range(x: &[f64]) -> Scaling {
-    let (min, max) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (min, max) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
     if !(min.is_finite() && max.is_finite()) || max == min {
-        return Scaling { offset: if min.is_finite() { min } else { 0.0 }, scale: 1.0 };
+        return Scaling {
+            offset: if min.is_finite() { min } else { 0.0 },
+            scale: 1.0,
+        };
     }
-    Scaling { offset: 0.5 * (max + min), scale: 0.5 * (max - min) }
+    Scaling {
+        offset: 0.5 * (max + min),
+        scale: 0.5 * (max - min),
+    }
 }
 
 #[cfg(test)]
@@ -135,7 +159,11 @@ mod tests {
 
     #[test]
     fn split_select_join_keep_segments_apart() {
-        let d = Dataset::new((0..10).map(f64::from).collect(), vec![0., 1., 2., 9., 9., 3., 4., 9., 5., 6.]).expect("data");
+        let d = Dataset::new(
+            (0..10).map(f64::from).collect(),
+            vec![0., 1., 2., 9., 9., 3., 4., 9., 5., 6.],
+        )
+        .expect("data");
         let (est, test) = d.split(0.5);
         assert_eq!((est.len(), test.len()), (5, 5));
         let r = d.select_output_range(0.0, 6.0);
@@ -144,7 +172,42 @@ mod tests {
         let j = Dataset::join(vec![est, test]);
         assert_eq!(j.segments, vec![0..5, 5..10]);
         let s = unit_range(&[2.0, 4.0, 6.0]);
-        assert_eq!((s.apply(2.0), s.apply(6.0), s.invert(0.0)), (-1.0, 1.0, 4.0));
+        assert_eq!(
+            (s.apply(2.0), s.apply(6.0), s.invert(0.0)),
+            (-1.0, 1.0, 4.0)
+        );
         assert!(Dataset::new(vec![1.0], vec![f64::NAN]).is_err());
     }
+}
+
+/// The input and output columns of a CSV file as a data set, optionally only the rows with
+/// `time` in `[from, to]` (when the file has a `time` column).
+pub fn from_csv(
+    path: &std::path::Path,
+    input: &str,
+    output: &str,
+    window: (Option<f64>, Option<f64>),
+) -> Result<Dataset, DataError> {
+    let table = crate::csv::read(path).map_err(|e| DataError(e.to_string()))?;
+    let u = table.column(input).map_err(|e| DataError(e.to_string()))?;
+    let y = table.column(output).map_err(|e| DataError(e.to_string()))?;
+    let keep: Vec<usize> = match (table.column("time"), window) {
+        (Ok(time), (from, to)) if from.is_some() || to.is_some() => (0..time.len())
+            .filter(|&i| {
+                from.is_none_or(|f| time[i] >= f - 1e-9) && to.is_none_or(|t| time[i] <= t + 1e-9)
+            })
+            .collect(),
+        (Err(_), (Some(_), _) | (_, Some(_))) => {
+            return Err(DataError(format!(
+                "{}: a time window needs a `time` column",
+                path.display()
+            )));
+        }
+        _ => (0..u.len()).collect(),
+    };
+    Dataset::new(
+        keep.iter().map(|&i| u[i]).collect(),
+        keep.iter().map(|&i| y[i]).collect(),
+    )
+    .map_err(|e| DataError(format!("{}: {}", path.display(), e.0)))
 }

@@ -15,8 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 /// The delay convention, stated in every model's output.
-pub const DELAY_CONVENTION: &str =
-    "A(q) y(t) = B(q)/F(q) u(t-nk) + C(q) e(t); B = b1 + b2 q^-1 + ...; nk = 1: b1 multiplies u(t-1)";
+pub const DELAY_CONVENTION: &str = "A(q) y(t) = B(q)/F(q) u(t-nk) + C(q) e(t); B = b1 + b2 q^-1 + ...; nk = 1: b1 multiplies u(t-1)";
 
 /// Which estimator produced a model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,7 +42,10 @@ pub struct Scaling {
 
 impl Scaling {
     /// No scaling.
-    pub const IDENTITY: Scaling = Scaling { offset: 0.0, scale: 1.0 };
+    pub const IDENTITY: Scaling = Scaling {
+        offset: 0.0,
+        scale: 1.0,
+    };
 
     /// Raw to scaled.
     pub fn apply(&self, raw: f64) -> f64 {
@@ -113,7 +115,14 @@ pub struct LinearModel {
 
 impl LinearModel {
     /// A model with the given polynomials, no covariance and no scaling.
-    pub fn new(kind: ModelKind, orders: Orders, a: Vec<f64>, b: Vec<f64>, c: Vec<f64>, f: Vec<f64>) -> Self {
+    pub fn new(
+        kind: ModelKind,
+        orders: Orders,
+        a: Vec<f64>,
+        b: Vec<f64>,
+        c: Vec<f64>,
+        f: Vec<f64>,
+    ) -> Self {
         LinearModel {
             kind,
             orders,
@@ -132,7 +141,12 @@ impl LinearModel {
     /// All parameters in the order a, b, c, f, with standard deviations and significance.
     pub fn parameters(&self) -> Vec<Parameter> {
         let mut out = Vec::new();
-        let groups = [("a", &self.a), ("b", &self.b), ("c", &self.c), ("f", &self.f)];
+        let groups = [
+            ("a", &self.a),
+            ("b", &self.b),
+            ("c", &self.c),
+            ("f", &self.f),
+        ];
         for (prefix, values) in groups {
             for (i, &value) in values.iter().enumerate() {
                 let k = out.len();
@@ -142,7 +156,12 @@ impl LinearModel {
                     .and_then(|c| c.get(k).and_then(|row| row.get(k)))
                     .map(|v| v.max(0.0).sqrt())
                     .unwrap_or(f64::NAN);
-                out.push(Parameter { name: format!("{prefix}{}", i + 1), value, std, significant: value.abs() > std });
+                out.push(Parameter {
+                    name: format!("{prefix}{}", i + 1),
+                    value,
+                    std,
+                    significant: value.abs() > std,
+                });
             }
         }
         out
@@ -155,7 +174,11 @@ impl LinearModel {
 
     /// The longest lag the model reaches back (the samples a prediction needs before it starts).
     pub fn max_lag(&self) -> usize {
-        let input = if self.b.is_empty() { 0 } else { self.orders.nk + self.b.len() - 1 };
+        let input = if self.b.is_empty() {
+            0
+        } else {
+            self.orders.nk + self.b.len() - 1
+        };
         self.a.len().max(input).max(self.c.len()).max(self.f.len())
     }
 }

@@ -120,9 +120,52 @@ pub struct ScenarioFile {
     /// What to record.
     #[serde(default)]
     pub record: RecordSpec,
-    /// Tables that later stages read (identification, criteria); kept as they are.
-    #[serde(flatten)]
-    pub rest: toml::Table,
+    /// Identifications on the recorded signals.
+    #[serde(default)]
+    pub identify: Vec<IdentifySpec>,
+    /// Pass/fail criteria.
+    #[serde(default)]
+    pub criteria: Vec<crate::criteria::CriterionSpec>,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+fn twenty() -> usize {
+    20
+}
+
+/// An `[[identify]]` table: models estimated from two recorded signals.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IdentifySpec {
+    /// Prefix of the model names (`<name>_<kind>` unless a spec says `name=`).
+    pub name: String,
+    /// Recorded input column, `unit.variable`.
+    pub input: Spanned<String>,
+    /// Recorded output column, `unit.variable`.
+    pub output: Spanned<String>,
+    /// Use rows with time >= from.
+    pub from: Option<f64>,
+    /// Use rows with time <= to.
+    pub to: Option<f64>,
+    /// Estimation fraction (default 0.5: first half estimates, second half tests).
+    #[serde(default = "half")]
+    pub split: f64,
+    /// Scale to [-1, 1].
+    #[serde(default)]
+    pub normalize: bool,
+    /// Remove the estimation set's means.
+    #[serde(default)]
+    pub remove_offset: bool,
+    /// Keep only samples whose output lies in [low, high].
+    pub select_output: Option<[f64; 2]>,
+    /// Lags of the correlation tests (default 20).
+    #[serde(default = "twenty")]
+    pub lags: usize,
+    /// Model specs, `KIND:key=value,...`.
+    pub models: Vec<Spanned<String>>,
 }
 
 /// A scenario ready to run: units instantiated, wiring and signals resolved.
@@ -481,6 +524,25 @@ impl<'a> Loader<'a> {
         } else {
             for v in &spec.record.variables {
                 record.push((v.get_ref().clone(), self.port(&units, v, "variables")?));
+            }
+        }
+        for identify in &spec.identify {
+            for column in [&identify.input, &identify.output] {
+                if !record.iter().any(|(name, _)| name == column.get_ref()) {
+                    self.port(&units, column, "identify")?;
+                    return Err(self.error(
+                        column.span(),
+                        format!(
+                            "[[identify]] `{}`: `{}` is not recorded; add it to [record] variables",
+                            identify.name,
+                            column.get_ref()
+                        ),
+                    ));
+                }
+            }
+            for m in &identify.models {
+                crate::identify::spec::ModelSpec::parse(m.get_ref())
+                    .map_err(|e| self.error(m.span(), e.0))?;
             }
         }
         if *spec.record.decimation.get_ref() == 0 {

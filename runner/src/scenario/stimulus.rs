@@ -1202,47 +1202,12 @@ fn unit_interval(x: u64) -> f64 {
 // CSV tables.
 // ---------------------------------------------------------------------------------------------
 
+use crate::csv::split_fields;
+
 struct Table {
     points: Vec<(f64, f64)>,
     column: usize,
     name: String,
-}
-
-/// Splits one CSV line into trimmed fields, honouring double quotes.
-fn split_fields(line: &str) -> Result<Vec<String>, String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        if quoted {
-            if c == '"' {
-                if chars.peek() == Some(&'"') {
-                    chars.next();
-                    cur.push('"');
-                } else {
-                    quoted = false;
-                }
-            } else {
-                cur.push(c);
-            }
-        } else if c == '"' && cur.trim().is_empty() {
-            cur.clear();
-            quoted = true;
-        } else if c == ',' {
-            out.push(cur.trim().to_string());
-            cur.clear();
-        } else {
-            cur.push(c);
-        }
-    }
-    if quoted {
-        return Err(
-            "unterminated quote (a field opened with \" is not closed on this line)".into(),
-        );
-    }
-    out.push(cur.trim().to_string());
-    Ok(out)
 }
 
 /// Reads a CSV table; an error names the key at fault (`file` or `column`) and what is wrong.

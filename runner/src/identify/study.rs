@@ -1,0 +1,310 @@
+//! One identification study on one data set: split into estimation and test halves, scale,
+//! estimate every requested model, validate each on both sets (one-step-ahead and free-run
+//! fits, the correlation tests), and return the whole report as data (JSON-ready).
+
+use super::data::{Dataset, mean_removal, unit_range};
+use super::model::{DELAY_CONVENTION, LinearModel, ModelKind, Orders, Parameter, Scaling};
+use super::spec::{Estimator, Method, ModelSpec};
+use super::{IdentifyError, armax, arx, oe, order, rls};
+use crate::validate::correlation::{CorrelationTest, correlation_tests};
+use crate::validate::metrics::{Metrics, metrics};
+use crate::validate::predict::{Mode, predict};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// How the data is prepared.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StudyOptions {
+    /// Fraction of the samples used for estimation (the rest tests); default 0.5.
+    pub split: f64,
+    /// Scale input and output to [-1, 1] (from the estimation set); the scaling is stored in the model.
+    pub normalize: bool,
+    /// Remove the estimation set's means (when not normalising).
+    pub remove_offset: bool,
+    /// Lags -L..L of the correlation tests.
+    pub lags: usize,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            split: 0.5,
+            normalize: false,
+            remove_offset: false,
+            lags: 20,
+        }
+    }
+}
+
+/// Fits of one prediction mode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetReport {
+    /// One-step-ahead prediction.
+    pub osa: Metrics,
+    /// Model predicted output (free run).
+    pub mpo: Metrics,
+}
+
+/// RLS extras: the parameter trajectories and the integral of absolute error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RlsReport {
+    /// Parameters after each update.
+    pub trajectory: Vec<Vec<f64>>,
+    /// Sum of |a-priori error| over the updates.
+    pub iae: f64,
+    /// Largest condition number of P seen.
+    pub max_condition: f64,
+    /// Whether P ever stopped being positive definite.
+    pub lost_definiteness: bool,
+}
+
+/// One identified model with its validation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelReport {
+    /// Name (for criteria: `identify.<name>....`).
+    pub name: String,
+    /// Estimator.
+    pub kind: ModelKind,
+    /// The spec it came from.
+    pub spec: String,
+    /// Structure.
+    pub orders: Orders,
+    /// Parameters with standard deviations and significance.
+    pub parameters: Vec<Parameter>,
+    /// One-step prediction error variance on the estimation set (scaled units).
+    pub noise_variance: f64,
+    /// Fits on the estimation set.
+    pub estimation: SetReport,
+    /// Fits on the test set.
+    pub test: SetReport,
+    /// The five correlation tests on the one-step residuals of the estimation set, by name.
+    pub correlation: BTreeMap<String, CorrelationTest>,
+    /// Whether the first three tests pass (the judgement for linear models).
+    pub linear_tests_pass: bool,
+    /// Whether all five pass.
+    pub all_tests_pass: bool,
+    /// How the correlations were computed.
+    pub correlation_estimator: String,
+    /// RLS extras.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub rls: Option<RlsReport>,
+    /// The model itself (what `airmotor predict` reads).
+    pub model: LinearModel,
+}
+
+/// An order-selection table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OrderTable {
+    /// Name of the spec.
+    pub name: String,
+    /// One row per candidate.
+    pub rows: Vec<order::OrderRow>,
+}
+
+/// The whole study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The model convention.
+    pub convention: String,
+    /// Samples in the estimation set.
+    pub estimation_samples: usize,
+    /// Samples in the test set.
+    pub test_samples: usize,
+    /// Input scaling applied before estimation.
+    pub input_scaling: Scaling,
+    /// Output scaling applied before estimation.
+    pub output_scaling: Scaling,
+    /// Models, in the order requested.
+    pub models: Vec<ModelReport>,
+    /// Order-selection tables.
+    pub order_selection: Vec<OrderTable>,
+}
+
+/// Fits of a model on one data set (raw units).
+fn fits(model: &LinearModel, data: &Dataset) -> SetReport {
+    let osa = predict(model, data, Mode::OneStep);
+    let mpo = predict(model, data, Mode::FreeRun);
+    SetReport {
+        osa: metrics(&data.y, &osa.yhat, &osa.used),
+        mpo: metrics(&data.y, &mpo.yhat, &mpo.used),
+    }
+}
+
+/// Runs the study.
+pub fn run(
+    data: &Dataset,
+    specs: &[ModelSpec],
+    options: &StudyOptions,
+) -> Result<Report, IdentifyError> {
+    if data.len() < 10 {
+        return Err(IdentifyError(format!(
+            "{} samples are too few to identify anything",
+            data.len()
+        )));
+    }
+    let (estimation, test) = data.split(options.split);
+    let (input_scaling, output_scaling) = if options.normalize {
+        (unit_range(&estimation.u), unit_range(&estimation.y))
+    } else if options.remove_offset {
+        (mean_removal(&estimation.u), mean_removal(&estimation.y))
+    } else {
+        (Scaling::IDENTITY, Scaling::IDENTITY)
+    };
+    let scaled = estimation.scaled(input_scaling, output_scaling);
+    let mut models = Vec::new();
+    let mut order_selection = Vec::new();
+    for spec in specs {
+        let fail = |e: IdentifyError| {
+            IdentifyError(format!("model `{}` ({}): {}", spec.name, spec.text, e.0))
+        };
+        let mut extras = None;
+        let mut model = match &spec.estimator {
+            Estimator::Arx { orders } => arx::fit(&scaled, *orders).map_err(fail)?,
+            Estimator::Armax { orders, method } => {
+                let method = match method {
+                    Method::Els => armax::ArmaxMethod::Els,
+                    Method::Pem => armax::ArmaxMethod::Pem,
+                };
+                armax::fit(&scaled, *orders, method).map_err(fail)?
+            }
+            Estimator::Oe { orders } => oe::fit(&scaled, *orders).map_err(fail)?,
+            Estimator::Rls {
+                orders,
+                lambda,
+                delta,
+            } => {
+                let result = rls::run(
+                    &scaled,
+                    &rls::RlsOptions {
+                        orders: *orders,
+                        lambda: *lambda,
+                        delta: *delta,
+                    },
+                )
+                .map_err(fail)?;
+                extras = Some(RlsReport {
+                    trajectory: result.trajectory,
+                    iae: result.iae,
+                    max_condition: result.max_condition,
+                    lost_definiteness: result.lost_definiteness,
+                });
+                result.model
+            }
+            Estimator::ArxOrders { na, nb, nk } => {
+                let rows = order::select(&scaled, na, nb, nk).map_err(fail)?;
+                order_selection.push(OrderTable {
+                    name: spec.name.clone(),
+                    rows,
+                });
+                continue;
+            }
+        };
+        model.input_scaling = input_scaling;
+        model.output_scaling = output_scaling;
+        let estimation_fit = fits(&model, &estimation);
+        let test_fit = fits(&model, &test);
+        let osa = predict(&model, &estimation, Mode::OneStep);
+        let residuals: Vec<f64> = estimation
+            .y
+            .iter()
+            .zip(&osa.yhat)
+            .map(|(y, p)| y - p)
+            .collect();
+        let report = correlation_tests(&estimation.u, &residuals, &osa.used, options.lags);
+        models.push(ModelReport {
+            name: spec.name.clone(),
+            kind: model.kind,
+            spec: spec.text.clone(),
+            orders: model.orders,
+            parameters: model.parameters(),
+            noise_variance: model.noise_variance,
+            estimation: estimation_fit,
+            test: test_fit,
+            correlation: report
+                .tests
+                .iter()
+                .map(|t| (t.name.clone(), t.clone()))
+                .collect(),
+            linear_tests_pass: report.linear_pass,
+            all_tests_pass: report.nonlinear_pass,
+            correlation_estimator: report.estimator.clone(),
+            rls: extras,
+            model,
+        });
+    }
+    Ok(Report {
+        convention: DELAY_CONVENTION.to_owned(),
+        estimation_samples: estimation.len(),
+        test_samples: test.len(),
+        input_scaling,
+        output_scaling,
+        models,
+        order_selection,
+    })
+}
+
+/// The report as a readable terminal table.
+pub fn table(report: &Report) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "convention: {}", report.convention);
+    let _ = writeln!(
+        s,
+        "samples: {} estimation, {} test",
+        report.estimation_samples, report.test_samples
+    );
+    for t in &report.order_selection {
+        let _ = writeln!(
+            s,
+            "\norder selection `{}` (V = loss, FPE, AIC, BIC):",
+            t.name
+        );
+        let _ = writeln!(
+            s,
+            "  {:>3} {:>3} {:>3} {:>12} {:>12} {:>12} {:>12}",
+            "na", "nb", "nk", "V", "FPE", "AIC", "BIC"
+        );
+        for r in &t.rows {
+            let _ = writeln!(
+                s,
+                "  {:>3} {:>3} {:>3} {:>12.5e} {:>12.5e} {:>12.3} {:>12.3}",
+                r.na, r.nb, r.nk, r.loss, r.fpe, r.aic, r.bic
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n{:<16} {:<6} {:>9} {:>9} {:>9} {:>9}  tests(linear/all)  parameters +- sigma (* significant)",
+        "model", "kind", "OSA est", "OSA test", "MPO est", "MPO test"
+    );
+    for m in &report.models {
+        let params: Vec<String> = m
+            .parameters
+            .iter()
+            .map(|p| {
+                format!(
+                    "{}={:.4}+-{:.4}{}",
+                    p.name,
+                    p.value,
+                    p.std,
+                    if p.significant { "*" } else { "" }
+                )
+            })
+            .collect();
+        let yes = |b: bool| if b { "pass" } else { "FAIL" };
+        let _ = writeln!(
+            s,
+            "{:<16} {:<6} {:>8.2}% {:>8.2}% {:>8.2}% {:>8.2}%  {}/{}          {}",
+            m.name,
+            format!("{:?}", m.kind).to_lowercase(),
+            m.estimation.osa.fit_percent,
+            m.test.osa.fit_percent,
+            m.estimation.mpo.fit_percent,
+            m.test.mpo.fit_percent,
+            yes(m.linear_tests_pass),
+            yes(m.all_tests_pass),
+            params.join(" ")
+        );
+    }
+    s
+}
