@@ -43,6 +43,37 @@ impl ParamValue for bool {
     }
 }
 
+/// Checks that parameter `name` is finite.
+pub fn finite(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("parameter `{name}`: {v} is not finite"))
+    }
+}
+
+/// Checks that parameter `name` is finite and greater than 0.
+pub fn positive(name: &str, v: f64, unit: &str) -> Result<(), String> {
+    finite(name, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "parameter `{name}`: {v} {unit} must be greater than 0"
+        ))
+    }
+}
+
+/// Checks that parameter `name` is finite and at least 0.
+pub fn non_negative(name: &str, v: f64, unit: &str) -> Result<(), String> {
+    finite(name, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("parameter `{name}`: {v} {unit} must be >= 0"))
+    }
+}
+
 /// What the FMU says about one parameter.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamInfo {

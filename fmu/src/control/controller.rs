@@ -8,6 +8,7 @@ use super::low::{LowConfig, LowController};
 use super::pi::PiConfig;
 use super::rst::RstCoefficients;
 use super::scheduler::{Scheduler, SchedulerConfig};
+use crate::params::{finite, non_negative};
 use serde::{Deserialize, Serialize};
 
 crate::param_set! {
@@ -196,21 +197,6 @@ impl ControllerParams {
 
     /// Checks every parameter; an error names the first invalid one and what would be right.
     pub fn validate(&self) -> Result<FeedForward, String> {
-        fn finite(name: &str, v: f64) -> Result<(), String> {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("parameter `{name}`: {v} is not finite"))
-            }
-        }
-        fn non_negative(name: &str, v: f64, unit: &str) -> Result<(), String> {
-            finite(name, v)?;
-            if v >= 0.0 {
-                Ok(())
-            } else {
-                Err(format!("parameter `{name}`: {v} {unit} must be >= 0"))
-            }
-        }
         finite("sample_period", self.sample_period)?;
         if self.sample_period <= 0.0 {
             return Err(format!(

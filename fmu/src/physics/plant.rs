@@ -10,6 +10,7 @@ use super::rotor::{Rotor, RotorConfig, RotorEvent};
 use super::sensors::{F2v, SensorConfig};
 use super::valve::{self, Play, TABLE_LEN, ValveTable};
 use super::{BAR, RPM_PER_RAD_S};
+use crate::params::{finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 crate::param_set! {
@@ -199,31 +200,6 @@ impl PlantParams {
 
     /// Checks every parameter; an error names the first invalid one and what would be right.
     pub fn validate(&self) -> Result<ValveTable, String> {
-        fn finite(name: &str, v: f64) -> Result<(), String> {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("parameter `{name}`: {v} is not finite"))
-            }
-        }
-        fn positive(name: &str, v: f64, unit: &str) -> Result<(), String> {
-            finite(name, v)?;
-            if v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!(
-                    "parameter `{name}`: {v} {unit} must be greater than 0"
-                ))
-            }
-        }
-        fn non_negative(name: &str, v: f64, unit: &str) -> Result<(), String> {
-            finite(name, v)?;
-            if v >= 0.0 {
-                Ok(())
-            } else {
-                Err(format!("parameter `{name}`: {v} {unit} must be >= 0"))
-            }
-        }
         positive("internal_step", self.internal_step, "s")?;
         positive("dac_limit", self.dac_limit, "counts")?;
         non_negative("valve_play", self.valve_play, "counts")?;
