@@ -27,3 +27,4 @@ AIRMOTOR_BIN="$TARGET/release/airmotor" .venv/bin/python benches/startup.py --js
 .venv/bin/python benches/report.py --fmpy "$TARGET/bench/fmpy_prbs.json" \
     --runner-fmpy "$TARGET/bench/fmpy_runner.json" --startup "$TARGET/bench/startup.json" \
     --criterion "$TARGET/criterion" --since "$SINCE"
+cat benches/sections/identify_validate.md >> BENCHMARKS.md

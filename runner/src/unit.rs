@@ -101,7 +101,7 @@ pub trait Unit {
 }
 
 /// Ports grouped by type with their value references, for one bulk call per type.
-#[derive(Debug, Default, Clone)]
+#[derive(Debug, Default)]
 struct Groups {
     f64_idx: Vec<usize>,
     f64_vr: Vec<u32>,
@@ -192,10 +192,11 @@ impl FmuUnit {
         })
     }
 
-    /// The groups of a port list, cached (the master asks for the same lists every step).
-    fn groups(&mut self, ports: &[usize]) -> Groups {
-        if let Some((_, g)) = self.cache.iter().find(|(k, _)| k == ports) {
-            return g.clone();
+    /// The index of a port list's groups in the cache (the master asks for the same lists
+    /// every step, so this is a short search after the first call).
+    fn groups(&mut self, ports: &[usize]) -> usize {
+        if let Some(i) = self.cache.iter().position(|(k, _)| k == ports) {
+            return i;
         }
         let mut g = Groups::default();
         for (i, &p) in ports.iter().enumerate() {
@@ -208,8 +209,8 @@ impl FmuUnit {
                 PortType::String => ((), ()),
             };
         }
-        self.cache.push((ports.to_vec(), g.clone()));
-        g
+        self.cache.push((ports.to_vec(), g));
+        self.cache.len() - 1
     }
 }
 
@@ -272,7 +273,13 @@ impl Unit for FmuUnit {
     }
 
     fn set_numbers(&mut self, ports: &[usize], values: &[f64]) -> Result<(), UnitError> {
-        let g = self.groups(ports);
+        let i = self.groups(ports);
+        let g = &self.cache[i].1;
+        if g.f64_vr.len() == ports.len() {
+            // All Float64: the values go straight through.
+            self.instance.set_f64(&g.f64_vr, values)?;
+            return Ok(());
+        }
         if !g.f64_vr.is_empty() {
             self.scratch_f64.clear();
             self.scratch_f64
@@ -295,7 +302,12 @@ impl Unit for FmuUnit {
     }
 
     fn get_numbers(&mut self, ports: &[usize], out: &mut [f64]) -> Result<(), UnitError> {
-        let g = self.groups(ports);
+        let i = self.groups(ports);
+        let g = &self.cache[i].1;
+        if g.f64_vr.len() == ports.len() {
+            self.instance.get_f64(&g.f64_vr, out)?;
+            return Ok(());
+        }
         if !g.f64_vr.is_empty() {
             self.scratch_f64.resize(g.f64_vr.len(), 0.0);
             self.instance.get_f64(&g.f64_vr, &mut self.scratch_f64)?;

@@ -15,7 +15,10 @@ experiment with an input sampled at every communication point for our FMUs and C
 with an input table off the communication grid for Integrator and Trivial, so that both
 importers interpolate it linearly. With ``--start-value`` / ``start_values`` (Float64, Int32 and
 String) and ``--output-variable`` / ``output`` (outputs, inputs and parameters) the two agree
-as well, and the start values change the result.
+as well, and the start values change the result. One convention differs, on purpose: a
+recorded input that the input file drives is, in the runner, the value applied from the row's
+time on, and in FMPy the value the FMU held over the step that ended there, so the runner's
+row k is compared with FMPy's row k + 1.
 
 A last test makes sure the log check is not vacuous: an out-of-range input must reach FMPy's
 logger as an Error.
@@ -300,8 +303,16 @@ def as_float(column: np.ndarray) -> np.ndarray:
     return np.asarray(column, dtype=np.float64)
 
 
-def assert_same_results(label: str, names: list[str], table: np.ndarray, result: np.ndarray, t: np.ndarray) -> None:
-    """Every runner column equals FMPy's at every row, at the expected times."""
+def assert_same_results(
+    label: str, names: list[str], table: np.ndarray, result: np.ndarray, t: np.ndarray, driven: tuple[str, ...] = ()
+) -> None:
+    """Every runner column equals FMPy's at every row, at the expected times.
+
+    `driven` names the inputs driven from the input file. FMPy records such an input as the
+    FMU holds it after the step, the value applied over the step just ended; the runner
+    records the value applied from the row's time on (so that input and output line up for
+    identification, runner/src/master.rs): its row k is FMPy's row k + 1.
+    """
     assert names[0] == "time", f"{label}: the first column is {names[0]!r}, not time"
     assert len(set(names)) == len(names), f"{label}: duplicate columns in {names}"
     assert len(result) == len(t), f"{label}: FMPy recorded {len(result)} rows, expected {len(t)}"
@@ -310,9 +321,12 @@ def assert_same_results(label: str, names: list[str], table: np.ndarray, result:
     np.testing.assert_allclose(table[:, 0], t, rtol=0, atol=1e-12, err_msg=f"{label}: runner times")
     for i, name in enumerate(names[1:], start=1):
         assert name in result.dtype.names, f"{label}: FMPy did not record `{name}`"
+        ours, theirs = table[:, i], as_float(result[name])
+        if name in driven:
+            ours, theirs = ours[:-1], theirs[1:]
         np.testing.assert_allclose(
-            table[:, i],
-            as_float(result[name]),
+            ours,
+            theirs,
             rtol=RTOL,
             atol=ATOL,
             err_msg=f"{label}: `{name}` differs between airmotor simulate and FMPy",
@@ -397,12 +411,12 @@ def test_fmpy_and_runner_simulate_agree(version: str, model: str, tmp_path: Path
 
 # start_values / --start-value, output / --output-variable: per FMU, the inputs driven, the
 # start values (Float64, Int32, String; inputs and parameters) and the variables recorded
-# (outputs, an input, a parameter), in the order the runner must write them.
+# (outputs, driven and undriven inputs, parameters), in the order the runner must write them.
 START_VALUE_CASES = {
     "AirMotor": (
         ["valve_command"],
         {"inertia": 0.009, "supply_pressure": 5.5, "dead_band": 690.0},
-        ["speed", "chamber_pressure", "supply_pressure", "inertia"],
+        ["speed", "chamber_pressure", "valve_command", "supply_pressure", "inertia"],
     ),
     "Counter": (["enabled"], {"period": 0.05, "label": "gate"}, ["x", "counter", "period", "enabled"]),
     "Integrator": ([], {"h": 0.003, "k": 7, "u": -0.5, "name": "gate"}, ["n", "y", "k", "positive"]),
@@ -456,7 +470,7 @@ def test_start_values_and_output_variables_agree_with_fmpy(version: str, model: 
     runner(*args, *outputs, *starts, "--output-file", str(csv_out))
     names, table = read_csv(csv_out)
     assert names == ["time", *output], f"the runner wrote {names}, asked for {output}"
-    assert_same_results(f"{version}/{model} with start values", names, table, result, t)
+    assert_same_results(f"{version}/{model} with start values", names, table, result, t, tuple(driven))
 
     # The start values must matter: the same run without them differs.
     default_out = tmp_path / "default.csv"

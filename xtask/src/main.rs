@@ -141,10 +141,11 @@ fn package(out: &Path, id: &str, xml: &str, platform: &str, library: &[u8]) -> R
         zip.write_all(xml.as_bytes())?;
         zip.add_directory("binaries/", options)?;
         zip.add_directory(format!("binaries/{platform}/"), options)?;
-        zip.start_file(
-            format!("binaries/{platform}/{id}.so"),
-            options.unix_permissions(0o755),
-        )?;
+        // The binary is stored, not deflated: importers then skip inflating ~1 MB at start-up.
+        let stored = options
+            .compression_method(zip::CompressionMethod::Stored)
+            .unix_permissions(0o755);
+        zip.start_file(format!("binaries/{platform}/{id}.so"), stored)?;
         zip.write_all(library)?;
         zip.finish()?;
     }

@@ -15,7 +15,10 @@
 //! (which square the condition number). The factorisation is accumulated block by block
 //! (`BLOCK` rows at a time are folded into the `(p+1) x (p+1)` triangular factor with
 //! Householder reflections, the sequential "tall-skinny QR" of Golub and Van Loan 5.2/12.5),
-//! so the regression matrix is never stored and a million samples stay in cache. The result is
+//! so the regression matrix is never stored and a million samples stay in cache; the block is
+//! filled column by column (each column of `Phi` is a shifted copy of `-y` or `u`), and on
+//! x86-64 with AVX2 the fold runs 4-wide with the same rounding as the portable code (no fused
+//! multiply-add, the same summation order: bitwise the same result). The result is
 //!
 //! ```text
 //! [Phi | Y] = Q [R  z; 0 rho],   theta = R^-1 z (back-substitution),   SSE = rho^2,
@@ -206,10 +209,15 @@ pub(crate) fn factor(
         )));
     }
     let mut tri = Triangular::new(p);
-    let mut row = vec![0.0; p];
-    for t in times(data, first) {
-        fill_row(data, orders, t, &mut row);
-        tri.push(&row, data.y[t]);
+    let n = data.u.len().min(data.y.len());
+    for seg in &data.segments {
+        let mut t = seg.start.saturating_add(first);
+        let end = seg.end.min(n);
+        while t < end {
+            let m = (BLOCK - tri.fill).min(end - t);
+            tri.push_rows(data, orders, t, m);
+            t += m;
+        }
     }
     tri.flush();
     Ok(tri)
@@ -243,29 +251,32 @@ impl Triangular {
         }
     }
 
-    /// Adds the row `[phi, y]`.
-    #[inline]
-    fn push(&mut self, phi: &[f64], y: f64) {
-        let i = self.fill;
-        for (c, &v) in phi.iter().enumerate() {
-            self.block[c * BLOCK + i] = v;
+    /// Adds the `m` rows `t0 .. t0 + m` (all inside one segment, lags included, `m` at most
+    /// the free rows of the block), column by column: column `i` of `Phi` is a shifted copy
+    /// of `-y` or `u`.
+    fn push_rows(&mut self, data: &Dataset, orders: Orders, t0: usize, m: usize) {
+        let f = self.fill;
+        for i in 0..orders.na {
+            let src = &data.y[t0 - 1 - i..t0 - 1 - i + m];
+            for (d, s) in self.block[i * BLOCK + f..i * BLOCK + f + m]
+                .iter_mut()
+                .zip(src)
+            {
+                *d = -s;
+            }
         }
-        self.block[self.p * BLOCK + i] = y;
-        self.fill += 1;
-        self.rows += 1;
+        for j in 0..orders.nb {
+            let c = orders.na + j;
+            let src = &data.u[t0 - orders.nk - j..t0 - orders.nk - j + m];
+            self.block[c * BLOCK + f..c * BLOCK + f + m].copy_from_slice(src);
+        }
+        let c = self.p;
+        self.block[c * BLOCK + f..c * BLOCK + f + m].copy_from_slice(&data.y[t0..t0 + m]);
+        self.fill += m;
+        self.rows += m;
         if self.fill == BLOCK {
             self.flush();
         }
-    }
-
-    #[cfg(test)]
-    fn fill_only(&mut self, phi: &[f64], y: f64) {
-        let i = self.fill;
-        for (c, &v) in phi.iter().enumerate() {
-            self.block[c * BLOCK + i] = v;
-        }
-        self.block[self.p * BLOCK + i] = y;
-        self.fill = (self.fill + 1) % BLOCK;
     }
 
     /// Folds the pending rows into `R` with one Householder reflection per column: the stacked
@@ -288,7 +299,7 @@ impl Triangular {
                 return;
             }
         }
-        fold(&mut self.r, &mut self.block, w, m);
+        fold::<Scalar>(&mut self.r, &mut self.block, w, m);
         self.fill = 0;
     }
 
@@ -369,11 +380,12 @@ impl Triangular {
         // theta = R^-1 z by back-substitution.
         let mut theta = vec![0.0; p];
         for i in (0..p).rev() {
-            let mut acc = self.r[i * w + p];
-            for j in i + 1..p {
-                acc -= self.r[i * w + j] * theta[j];
+            let row = &self.r[i * w..i * w + w];
+            let mut acc = row[p];
+            for (rij, tj) in row[i + 1..p].iter().zip(&theta[i + 1..]) {
+                acc -= rij * tj;
             }
-            theta[i] = acc / self.r[i * w + i];
+            theta[i] = acc / row[i];
         }
         // R^-1 (upper triangular), column by column.
         let mut rinv = vec![0.0; p * p];
@@ -416,7 +428,7 @@ impl Triangular {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn fold_avx2(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
-    fold(r, block, w, m)
+    fold::<avx2::Avx2>(r, block, w, m)
 }
 
 /// Folds `m` rows of `block` (column-major, `w` columns of `BLOCK`) into the row-major `w x w`
@@ -426,7 +438,7 @@ fn fold_avx2(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
 /// later column and reflector applies reflector `k` and accumulates the dot product with the
 /// next reflector, so each column is read once per reflector.
 #[inline(always)]
-fn fold(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
+fn fold<K: Kernels>(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
     // Squared norm of the current reflector's column and its dots with the later columns.
     let mut dots = [0.0f64; MAX_FUSED];
     let fused = w <= MAX_FUSED;
@@ -436,11 +448,11 @@ fn fold(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
         let (head, tail) = block.split_at_mut((k + 1) * BLOCK);
         let x = &head[k * BLOCK..k * BLOCK + m];
         if fresh || !fused {
-            xx = dot(x, x);
+            xx = K::dot(x, x);
             if fused {
                 for (j, dj) in dots.iter_mut().enumerate().take(w).skip(k + 1) {
                     let start = (j - k - 1) * BLOCK;
-                    *dj = dot(x, &tail[start..start + m]);
+                    *dj = K::dot(x, &tail[start..start + m]);
                 }
             }
         }
@@ -461,10 +473,10 @@ fn fold(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
             for j in k + 1..w {
                 let start = (j - k - 1) * BLOCK;
                 let col = &mut tail[start..start + m];
-                let s = r[k * w + j] + scale * dot(x, col);
+                let s = r[k * w + j] + scale * K::dot(x, col);
                 let ts = tau * s;
                 r[k * w + j] -= ts;
-                axpy(col, ts * scale, x);
+                K::axpy_dot(col, ts * scale, x, None);
             }
             continue;
         }
@@ -474,7 +486,7 @@ fn fold(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
         let s = r[k * w + k + 1] + scale * dots[k + 1];
         let ts = tau * s;
         r[k * w + k + 1] -= ts;
-        xx = axpy_dot(next, ts * scale, x, None);
+        xx = K::axpy_dot(next, ts * scale, x, None);
         // Later columns: apply reflector k, dot with the next reflector's column.
         for j in k + 2..w {
             let start = (j - k - 2) * BLOCK;
@@ -482,70 +494,179 @@ fn fold(r: &mut [f64], block: &mut [f64], w: usize, m: usize) {
             let s = r[k * w + j] + scale * dots[j];
             let ts = tau * s;
             r[k * w + j] -= ts;
-            dots[j] = axpy_dot(col, ts * scale, x, Some(next));
+            dots[j] = K::axpy_dot(col, ts * scale, x, Some(next));
         }
         fresh = false;
     }
 }
 
-/// `c -= a x`, returning `z . c` (or `c . c` without `z`) of the updated `c`, with eight
-/// partial sums (the same order whatever the vector width).
-#[inline(always)]
-fn axpy_dot(c: &mut [f64], a: f64, x: &[f64], z: Option<&[f64]>) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let n = c.len().min(x.len());
-    let body = n - n % 8;
-    let (cb, cr) = c[..n].split_at_mut(body);
-    let (xb, xr) = x[..n].split_at(body);
-    let mut tail = 0.0;
-    match z {
-        Some(z) => {
-            let (zb, zr) = z[..n].split_at(body);
-            for ((c8, x8), z8) in cb
-                .chunks_exact_mut(8)
-                .zip(xb.chunks_exact(8))
-                .zip(zb.chunks_exact(8))
-            {
-                for i in 0..8 {
-                    let v = c8[i] - a * x8[i];
-                    c8[i] = v;
-                    acc[i] += z8[i] * v;
-                }
-            }
-            for ((ci, xi), zi) in cr.iter_mut().zip(xr).zip(zr) {
-                *ci -= a * xi;
-                tail += zi * *ci;
-            }
-        }
-        None => {
-            for (c8, x8) in cb.chunks_exact_mut(8).zip(xb.chunks_exact(8)) {
-                for i in 0..8 {
-                    let v = c8[i] - a * x8[i];
-                    c8[i] = v;
-                    acc[i] += v * v;
-                }
-            }
-            for (ci, xi) in cr.iter_mut().zip(xr) {
-                *ci -= a * xi;
-                tail += *ci * *ci;
-            }
-        }
-    }
-    sum8(&acc) + tail
-}
-
-/// `c -= a x`.
-#[inline(always)]
-fn axpy(c: &mut [f64], a: f64, x: &[f64]) {
-    for (ci, xi) in c.iter_mut().zip(x) {
-        *ci -= a * xi;
-    }
+/// The vector kernels of [`fold`]: eight partial sums, element `8c + i` into sum `i`, added
+/// pairwise at the end, products and sums rounded separately (no fused multiply-add), so every
+/// implementation gives bitwise the same result.
+trait Kernels {
+    /// `a . b`.
+    fn dot(a: &[f64], b: &[f64]) -> f64;
+    /// `c -= s x`, then `z . c` (or `c . c` without `z`) of the updated `c`.
+    fn axpy_dot(c: &mut [f64], s: f64, x: &[f64], z: Option<&[f64]>) -> f64;
 }
 
 /// The eight partial sums added pairwise.
 #[inline(always)]
 fn sum8(acc: &[f64; 8]) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
+}
+
+/// Portable kernels.
+struct Scalar;
+
+impl Kernels for Scalar {
+    #[inline(always)]
+    fn dot(a: &[f64], b: &[f64]) -> f64 {
+        let n = a.len().min(b.len());
+        let body = n - n % 8;
+        let mut acc = [0.0f64; 8];
+        for (x, y) in a[..body].chunks_exact(8).zip(b[..body].chunks_exact(8)) {
+            for i in 0..8 {
+                acc[i] += x[i] * y[i];
+            }
+        }
+        let mut tail = 0.0;
+        for (x, y) in a[body..n].iter().zip(&b[body..n]) {
+            tail += x * y;
+        }
+        sum8(&acc) + tail
+    }
+
+    #[inline(always)]
+    fn axpy_dot(c: &mut [f64], s: f64, x: &[f64], z: Option<&[f64]>) -> f64 {
+        let n = c.len().min(x.len());
+        let body = n - n % 8;
+        let mut acc = [0.0f64; 8];
+        let mut tail = 0.0;
+        match z {
+            Some(z) => {
+                for ((c8, x8), z8) in c[..body]
+                    .chunks_exact_mut(8)
+                    .zip(x[..body].chunks_exact(8))
+                    .zip(z[..body].chunks_exact(8))
+                {
+                    for i in 0..8 {
+                        c8[i] -= s * x8[i];
+                        acc[i] += z8[i] * c8[i];
+                    }
+                }
+                for i in body..n {
+                    c[i] -= s * x[i];
+                    tail += z[i] * c[i];
+                }
+            }
+            None => {
+                for (c8, x8) in c[..body].chunks_exact_mut(8).zip(x[..body].chunks_exact(8)) {
+                    for i in 0..8 {
+                        c8[i] -= s * x8[i];
+                        acc[i] += c8[i] * c8[i];
+                    }
+                }
+                for i in body..n {
+                    c[i] -= s * x[i];
+                    tail += c[i] * c[i];
+                }
+            }
+        }
+        sum8(&acc) + tail
+    }
+}
+
+/// AVX2 kernels (two 4-wide accumulators hold the eight partial sums).
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Kernels, Scalar, sum8};
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd, _mm256_sub_pd,
+    };
+
+    /// Marker for the AVX2 implementation; only used inside `#[target_feature(enable = "avx2")]`
+    /// code (`fold_avx2`), where every intrinsic below is available.
+    pub(super) struct Avx2;
+
+    /// The eight partial sums of two accumulators.
+    #[inline(always)]
+    fn total(lo: __m256d, hi: __m256d) -> f64 {
+        let mut acc = [0.0f64; 8];
+        let (a, b) = acc.split_at_mut(4);
+        // SAFETY: `a` and `b` are 4 f64 each, the width of an unaligned 256-bit store; AVX is
+        // enabled in every caller (`fold_avx2`).
+        unsafe {
+            _mm256_storeu_pd(a.as_mut_ptr(), lo);
+            _mm256_storeu_pd(b.as_mut_ptr(), hi);
+        }
+        sum8(&acc)
+    }
+
+    impl Kernels for Avx2 {
+        #[inline(always)]
+        fn dot(a: &[f64], b: &[f64]) -> f64 {
+            let n = a.len().min(b.len());
+            let body = n - n % 8;
+            // SAFETY: every load reads 4 f64 inside a chunk of 8 of `a` or `b`; AVX2 is enabled
+            // in every caller (`fold_avx2`).
+            let (lo, hi) = unsafe {
+                let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+                for (x, y) in a[..body].chunks_exact(8).zip(b[..body].chunks_exact(8)) {
+                    let (px, py) = (x.as_ptr(), y.as_ptr());
+                    lo = _mm256_add_pd(lo, _mm256_mul_pd(_mm256_loadu_pd(px), _mm256_loadu_pd(py)));
+                    hi = _mm256_add_pd(
+                        hi,
+                        _mm256_mul_pd(_mm256_loadu_pd(px.add(4)), _mm256_loadu_pd(py.add(4))),
+                    );
+                }
+                (lo, hi)
+            };
+            total(lo, hi) + Scalar::dot(&a[body..n], &b[body..n])
+        }
+
+        #[inline(always)]
+        fn axpy_dot(c: &mut [f64], s: f64, x: &[f64], z: Option<&[f64]>) -> f64 {
+            let n = c.len().min(x.len());
+            let body = n - n % 8;
+            // SAFETY: every load and store touches 4 f64 inside a chunk of 8 of `c`, `x` or `z`
+            // (`z` is read only when given, and is as long as `c`); AVX2 is enabled in every
+            // caller (`fold_avx2`).
+            let (lo, hi) = unsafe {
+                let sv = _mm256_set1_pd(s);
+                let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+                let zs = z.map(|z| &z[..body]);
+                for (k, (c8, x8)) in c[..body]
+                    .chunks_exact_mut(8)
+                    .zip(x[..body].chunks_exact(8))
+                    .enumerate()
+                {
+                    let (pc, px) = (c8.as_mut_ptr(), x8.as_ptr());
+                    let c0 =
+                        _mm256_sub_pd(_mm256_loadu_pd(pc), _mm256_mul_pd(sv, _mm256_loadu_pd(px)));
+                    let c1 = _mm256_sub_pd(
+                        _mm256_loadu_pd(pc.add(4)),
+                        _mm256_mul_pd(sv, _mm256_loadu_pd(px.add(4))),
+                    );
+                    _mm256_storeu_pd(pc, c0);
+                    _mm256_storeu_pd(pc.add(4), c1);
+                    let (z0, z1) = match zs {
+                        Some(z) => {
+                            let pz = z[8 * k..8 * k + 8].as_ptr();
+                            (_mm256_loadu_pd(pz), _mm256_loadu_pd(pz.add(4)))
+                        }
+                        None => (c0, c1),
+                    };
+                    lo = _mm256_add_pd(lo, _mm256_mul_pd(z0, c0));
+                    hi = _mm256_add_pd(hi, _mm256_mul_pd(z1, c1));
+                }
+                (lo, hi)
+            };
+            let rest = Scalar::axpy_dot(&mut c[body..n], s, &x[body..n], z.map(|z| &z[body..n]));
+            total(lo, hi) + rest
+        }
+    }
 }
 
 /// Why the regressors are dependent: the parameters of the null direction and the likely cause.
@@ -594,24 +715,6 @@ fn diagnose(data: &Dataset, orders: Orders, first: usize, null: &[f64]) -> Strin
             .to_owned()
     };
     format!("{dependent}; {cause}")
-}
-
-/// Dot product with eight partial sums (lets the compiler vectorise the reduction).
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let body = n - n % 8;
-    let mut acc = [0.0f64; 8];
-    for (x, y) in a[..body].chunks_exact(8).zip(b[..body].chunks_exact(8)) {
-        for i in 0..8 {
-            acc[i] += x[i] * y[i];
-        }
-    }
-    let mut tail = 0.0;
-    for (x, y) in a[body..n].iter().zip(&b[body..n]) {
-        tail += x * y;
-    }
-    sum8(&acc) + tail
 }
 
 #[cfg(test)]
@@ -899,7 +1002,7 @@ pub(crate) mod tests {
         let bad = Dataset {
             u: vec![1.0; 5],
             y: vec![1.0; 5],
-            segments: vec![0..9],
+            segments: std::iter::once(0..9).collect(),
         };
         assert!(
             fit(&bad, orders(1, 1, 1))
@@ -922,6 +1025,37 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn kernels_agree_bitwise_and_wide_regressions_work() {
+        let mut rng = Rng(8);
+        let (w, m) = (7, BLOCK - 3);
+        let block: Vec<f64> = (0..w * BLOCK).map(|_| rng.normal()).collect();
+        let r0: Vec<f64> = (0..w * w)
+            .map(|i| if i % (w + 1) == 0 { 1.0 } else { 0.0 })
+            .collect();
+        let (mut r1, mut b1) = (r0.clone(), block.clone());
+        fold::<Scalar>(&mut r1, &mut b1, w, m);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let (mut r2, mut b2) = (r0.clone(), block.clone());
+            // SAFETY: AVX2 is available (checked just above).
+            unsafe { fold_avx2(&mut r2, &mut b2, w, m) };
+            assert_eq!(r1, r2);
+        }
+        // More columns than the fused fold handles (plain passes), against an SVD solution.
+        let u: Vec<f64> = (0..3000).map(|_| rng.normal()).collect();
+        let b: Vec<f64> = (0..70).map(|j| 0.9f64.powi(j)).collect();
+        let y = simulate(&[], &b, 1, &u, 0.01, &mut rng);
+        let data = Dataset::new(u, y).expect("data");
+        let o = orders(0, 70, 1);
+        let (phi, yy) = regressors(&data, o);
+        let theta = phi.svd(true, true).solve(&yy, 1e-12).expect("svd");
+        let m = fit(&data, o).expect("fit");
+        for (k, est) in m.b.iter().enumerate() {
+            assert!((est - theta[k]).abs() < 1e-11, "{k}: {est} vs {}", theta[k]);
+        }
+    }
+
+    #[test]
     fn blocks_do_not_change_the_answer() {
         // More rows than one block, a partial last block, and a one-row remainder.
         let mut rng = Rng(7);
@@ -935,45 +1069,6 @@ pub(crate) mod tests {
             for (k, est) in m.a.iter().chain(&m.b).enumerate() {
                 assert!((est - theta[k]).abs() < 1e-12, "n = {n}");
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod probe {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn probe_speed() {
-        let n = 1_000_000;
-        let mut rng = tests::Rng(1);
-        let u = tests::prbs(&mut rng, n, 4);
-        let y = tests::simulate(&[-1.5, 0.7], &[1.0, 0.5], 1, &u, 0.1, &mut rng);
-        let d = Dataset::new(u, y).unwrap();
-        let o = Orders { na: 2, nb: 3, nk: 1, ..Orders::default() };
-        for _ in 0..3 {
-            let t0 = std::time::Instant::now();
-            let mut row = vec![0.0; 5];
-            let mut acc = 0.0;
-            for t in times(&d, 3) {
-                fill_row(&d, o, t, &mut row);
-                acc += row[0] + row[4];
-            }
-            let t1 = t0.elapsed();
-            let t0 = std::time::Instant::now();
-            let mut tri = Triangular::new(5);
-            for t in times(&d, 3) {
-                fill_row(&d, o, t, &mut row);
-                tri.fill_only(&row, d.y[t]);
-            }
-            let t2 = t0.elapsed();
-            let t0 = std::time::Instant::now();
-            let tri = factor(&d, o, 3).unwrap();
-            let t3 = t0.elapsed();
-            let t0 = std::time::Instant::now();
-            let f = tri.solve(&d, o, 3).unwrap();
-            let t4 = t0.elapsed();
-            eprintln!("rows {t1:?} fill {t2:?} factor {t3:?} solve {t4:?} {acc} {}", f.sse);
         }
     }
 }

@@ -153,33 +153,6 @@ pub fn unit_range(x: &[f64]) -> Scaling {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn split_select_join_keep_segments_apart() {
-        let d = Dataset::new(
-            (0..10).map(f64::from).collect(),
-            vec![0., 1., 2., 9., 9., 3., 4., 9., 5., 6.],
-        )
-        .expect("data");
-        let (est, test) = d.split(0.5);
-        assert_eq!((est.len(), test.len()), (5, 5));
-        let r = d.select_output_range(0.0, 6.0);
-        assert_eq!(r.segments, vec![0..3, 3..5, 5..7]);
-        assert_eq!(r.u, vec![0., 1., 2., 5., 6., 8., 9.]);
-        let j = Dataset::join(vec![est, test]);
-        assert_eq!(j.segments, vec![0..5, 5..10]);
-        let s = unit_range(&[2.0, 4.0, 6.0]);
-        assert_eq!(
-            (s.apply(2.0), s.apply(6.0), s.invert(0.0)),
-            (-1.0, 1.0, 4.0)
-        );
-        assert!(Dataset::new(vec![1.0], vec![f64::NAN]).is_err());
-    }
-}
-
 /// The input and output columns of a CSV file as a data set, optionally only the rows with
 /// `time` in `[from, to]` (when the file has a `time` column).
 pub fn from_csv(
@@ -210,4 +183,31 @@ pub fn from_csv(
         keep.iter().map(|&i| y[i]).collect(),
     )
     .map_err(|e| DataError(format!("{}: {}", path.display(), e.0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_select_join_keep_segments_apart() {
+        let d = Dataset::new(
+            (0..10).map(f64::from).collect(),
+            vec![0., 1., 2., 9., 9., 3., 4., 9., 5., 6.],
+        )
+        .expect("data");
+        let (est, test) = d.split(0.5);
+        assert_eq!((est.len(), test.len()), (5, 5));
+        let r = d.select_output_range(0.0, 6.0);
+        assert_eq!(r.segments, vec![0..3, 3..5, 5..7]);
+        assert_eq!(r.u, vec![0., 1., 2., 5., 6., 8., 9.]);
+        let j = Dataset::join(vec![est, test]);
+        assert_eq!(j.segments, vec![0..5, 5..10]);
+        let s = unit_range(&[2.0, 4.0, 6.0]);
+        assert_eq!(
+            (s.apply(2.0), s.apply(6.0), s.invert(0.0)),
+            (-1.0, 1.0, 4.0)
+        );
+        assert!(Dataset::new(vec![1.0], vec![f64::NAN]).is_err());
+    }
 }

@@ -86,7 +86,7 @@ pub fn select(
     for &a in na {
         for &b in nb {
             for (i, &k) in nk.iter().enumerate() {
-                if (a == 0 && b == 0) || (b == 0 && i > 0) {
+                if b == 0 && (a == 0 || i > 0) {
                     continue;
                 }
                 let o = Orders {

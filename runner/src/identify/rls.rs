@@ -26,15 +26,27 @@
 //!
 //! `P` is symmetric by construction, and positive definite by construction: every `alpha_j >=
 //! lambda > 0`, so every `d_j` is multiplied by a positive ratio. The textbook update
-//! subtracts two nearly equal matrices and, with `lambda < 1`, amplifies its own rounding
-//! errors: the antisymmetric part of the error grows like `lambda^-t` in weakly excited
-//! directions (Verhaegen 1989), so `P` turns asymmetric and then indefinite. One UD update
-//! costs about `1.5 n^2` multiply-adds and `n` divisions, no allocation.
+//! subtracts two nearly equal matrices; its rounding errors are of the order of `eps |P|`, so
+//! once the condition number of `P` approaches `1/eps` (with `lambda < 1` it grows like
+//! `lambda^-T` over a stretch of `T` poorly exciting samples) the computed `P` turns
+//! asymmetric and indefinite, and the estimates jump. Measured here (the tests, 20,000
+//! samples, lambda = 0.95): with a PRBS holding each level 1..8 samples the textbook `P` stays
+//! positive definite in f64 (relative asymmetry ~1e-14, growing with the condition number);
+//! holding 1..200 samples it gets a negative diagonal entry and its estimates jump by
+//! hundreds, while the UD form stays positive definite with bounded estimates.
+//!
+//! One UD update costs about `1.5 n^2` multiply-adds and `n` divisions (independent of each
+//! other: the `alpha_j` are formed first), no allocation; for `n <= 8` the kernel is compiled
+//! once per size with `n` a constant (fully unrolled).
 //!
 //! Monitoring: `max_condition` is the largest condition number estimate of `P` seen: after
-//! every update the cheap lower bound `d_max / d_min` (the UD pivots lie between the extreme
-//! eigenvalues of `P`), and every `COND_EVERY` updates and at the end the exact value from
-//! the singular values of `U D^1/2`.
+//! every update a cheap bound (UD: `d_max / d_min`, a lower bound because the UD pivots lie
+//! between the extreme eigenvalues of `P`; textbook: the ratio of the extreme diagonal
+//! entries), and every `COND_EVERY` updates and at the end the full value (UD: from the
+//! largest singular values of `U D^1/2` and of its inverse, accurate at any condition number;
+//! textbook: the eigenvalues of the symmetric part). `lost_definiteness`: UD, a `d_j <= 0` or
+//! a non-finite entry; textbook, a diagonal entry `<= 0`, a non-finite entry, or an eigenvalue
+//! of the symmetric part below `-n eps max|P|` (beyond the eigensolver's own error).
 //!
 //! The final model's noise variance is the exponentially weighted residual variance
 //! `J / (N_eff - p)` (`J(t) = lambda J(t-1) + e(t) eps(t)` with the a-posteriori error
@@ -122,6 +134,10 @@ pub struct UdRls {
     g: Vec<f64>,
     /// Scratch unnormalised gain (`P phi` at the end of an update).
     k: Vec<f64>,
+    /// Scratch `alpha_0 .. alpha_n`.
+    alphas: Vec<f64>,
+    /// Scratch `1 / alpha_0 .. 1 / alpha_n`.
+    inv: Vec<f64>,
     /// `lambda + phi' P phi` of the last update.
     alpha: f64,
 }
@@ -155,6 +171,8 @@ impl UdRls {
             f: vec![0.0; n],
             g: vec![0.0; n],
             k: vec![0.0; n],
+            alphas: vec![0.0; n + 1],
+            inv: vec![0.0; n + 1],
             alpha: lambda,
         })
     }
@@ -163,17 +181,35 @@ impl UdRls {
     /// a-priori error. Panics if `x` is shorter than `n` (a caller's bug, not data).
     #[inline]
     pub fn update(&mut self, x: &[f64], y: f64) -> f64 {
-        let n = self.n;
+        // Small sizes get their own fully unrolled copy of the kernel (n a constant).
+        match self.n {
+            1 => self.step(1, x, y),
+            2 => self.step(2, x, y),
+            3 => self.step(3, x, y),
+            4 => self.step(4, x, y),
+            5 => self.step(5, x, y),
+            6 => self.step(6, x, y),
+            7 => self.step(7, x, y),
+            8 => self.step(8, x, y),
+            n => self.step(n, x, y),
+        }
+    }
+
+    /// The update of [`UdRls::update`] for `n = self.n` (see the module notes for the algorithm).
+    #[inline(always)]
+    fn step(&mut self, n: usize, x: &[f64], y: f64) -> f64 {
         let x = &x[..n];
-        let (u, d, f, g, k) = (
-            &mut self.u,
-            &mut self.d,
-            &mut self.f,
-            &mut self.g,
-            &mut self.k,
+        let u = &mut self.u[..n * n.saturating_sub(1) / 2];
+        let (d, f, g, k) = (
+            &mut self.d[..n],
+            &mut self.f[..n],
+            &mut self.g[..n],
+            &mut self.k[..n],
         );
+        let (alphas, inv) = (&mut self.alphas[..n + 1], &mut self.inv[..n + 1]);
+        let theta = &mut self.theta[..n];
         let mut e = y;
-        for (t, xi) in self.theta.iter().zip(x) {
+        for (t, xi) in theta.iter().zip(x) {
             e -= t * xi;
         }
         // f = U' x, g = D f.
@@ -187,30 +223,33 @@ impl UdRls {
             g[j] = d[j] * fj;
             off += j;
         }
-        let mut alpha = self.lambda;
-        let mut inv_prev = self.inv_lambda;
+        // alpha_j = alpha_{j-1} + f_j g_j, then all the reciprocals (independent divisions).
+        alphas[0] = self.lambda;
+        for j in 0..n {
+            alphas[j + 1] = alphas[j] + f[j] * g[j];
+        }
+        inv[0] = self.inv_lambda;
+        for j in 1..=n {
+            inv[j] = 1.0 / alphas[j];
+        }
         let mut off = 0;
         for j in 0..n {
             let (fj, gj) = (f[j], g[j]);
-            let alpha_new = alpha + fj * gj;
-            let inv = 1.0 / alpha_new;
-            d[j] *= alpha * inv * self.inv_lambda;
-            let mu = -fj * inv_prev;
+            d[j] *= alphas[j] * inv[j + 1] * self.inv_lambda;
+            let mu = -fj * inv[j];
             for (uij, ki) in u[off..off + j].iter_mut().zip(k.iter_mut()) {
                 let old = *uij;
                 *uij = old + *ki * mu;
                 *ki += old * gj;
             }
             k[j] = gj;
-            alpha = alpha_new;
-            inv_prev = inv;
             off += j;
         }
-        let s = e * inv_prev;
-        for (t, ki) in self.theta.iter_mut().zip(k.iter()) {
+        let s = e * inv[n];
+        for (t, ki) in theta.iter_mut().zip(k.iter()) {
             *t += ki * s;
         }
-        self.alpha = alpha;
+        self.alpha = alphas[n];
         e
     }
 

@@ -1,6 +1,7 @@
 //! The log every instance writes into: the FMU's messages with instance name and status.
 
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// An FMI status code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
@@ -56,6 +57,8 @@ pub struct LogRecord {
 #[derive(Debug, Default)]
 pub struct Log {
     records: Mutex<Vec<LogRecord>>,
+    /// Number of records, readable without the lock (every FMI call asks for it).
+    count: AtomicUsize,
     echo: bool,
 }
 
@@ -64,6 +67,7 @@ impl Log {
     pub fn new(echo: bool) -> Log {
         Log {
             records: Mutex::new(Vec::new()),
+            count: AtomicUsize::new(0),
             echo,
         }
     }
@@ -80,6 +84,7 @@ impl Log {
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .push(record);
+        self.count.fetch_add(1, Ordering::Release);
     }
 
     /// A copy of every message so far.
@@ -108,7 +113,7 @@ impl Log {
 
     /// Number of messages so far.
     pub fn len(&self) -> usize {
-        self.records.lock().unwrap_or_else(|p| p.into_inner()).len()
+        self.count.load(Ordering::Acquire)
     }
 
     /// Whether no message arrived.

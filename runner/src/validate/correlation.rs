@@ -36,10 +36,13 @@
 //!    excursion (a single missing lag term, the commonest defect) passes, being one lag of 41.
 //!
 //! With `phi_ee` symmetric, its negative lags are copies of the positive ones. A test whose
-//! two signals cannot be correlated because one has no energy after mean removal (e.g. `u2'` of
-//! a two-level input symmetric about its mean, or a residual that is exactly zero) reports
-//! zeros, `degenerate: true` and passes: it cannot detect anything. Non-finite samples make
-//! every value NaN (JSON `null`) and every test fail; so does an empty record.
+//! two signals cannot be correlated because one has no energy after mean removal (a constant
+//! input, `u2'` of a two-level input symmetric about its mean, a residual that is exactly zero;
+//! "no energy" is at most `N (16 eps max|x|)^2`, the rounding level of the signal `x`) reports
+//! zeros, `degenerate: true` and passes: it cannot detect anything. For any other two-level
+//! input (a PRBS) `u'^2` is an affine function of `u'` and `phi_u2e` repeats `phi_ue` up to its
+//! sign. Non-finite samples (or sums overflowing) make every value NaN (JSON `null`) and every
+//! test fail; so does an empty record.
 //!
 //! Pass rule and chance: for a valid model the number of lags outside a 95% band is about
 //! binomial(m, 0.05), so with L = 20 a perfectly white residual has ~2 lags outside on average
@@ -47,8 +50,12 @@
 //! (P[binomial(40, 0.05) > 2] = 0.32); the simultaneous band adds a few percent more. Read a
 //! failed test together with its values, not as a verdict alone.
 //!
-//! Cost: five direct O(N L) sums, blocked so that every block of samples stays in the L1
-//! cache while all of its lags are summed; no allocation inside the loops.
+//! Cost: two passes for the means and energies, then the five direct O(N L) lagged sums in
+//! blocks of 1024 samples: the derived signals of a block (and its lag margins) are formed into
+//! small buffers that stay in the L1 cache while all lags are summed, with 16 independent
+//! accumulators per sum; no allocation inside the loops and none of the size of the record. On
+//! x86_64 with AVX2 the same code runs compiled for AVX2 (detected at run time; identical
+//! results).
 
 use crate::identify::data::Dataset;
 use crate::identify::model::LinearModel;
@@ -58,11 +65,6 @@ use std::ops::Range;
 
 /// Lags `-L..L` of the tests unless told otherwise.
 pub const DEFAULT_LAGS: usize = 20;
-
-/// NaN, the serde default of a missing number.
-fn nan() -> f64 {
-    f64::NAN
-}
 
 /// The names of the five tests, in order.
 pub const TEST_NAMES: [&str; 5] = ["phi_ee", "phi_ue", "phi_u2e", "phi_u2e2", "phi_eeu"];
@@ -139,13 +141,18 @@ pub fn correlation_tests_segmented(
     let n = u.len().min(e.len()).min(used.len());
     let (u, e) = (&u[..n], &e[..n]);
     let runs = runs(&used[..n], segments);
-    // Pass 1: the number of samples and the means of u and e.
-    let (mut count, mut sum_u, mut sum_e) = (0usize, 0.0, 0.0);
+    // Pass 1: the number of samples, the means of u and e, their largest magnitudes.
+    let mut count = 0usize;
+    let mut first = [0.0f64; 4];
     for r in &runs {
         count += r.len();
-        sum_u += u[r.clone()].iter().sum::<f64>();
-        sum_e += e[r.clone()].iter().sum::<f64>();
+        let m = first_moments(&u[r.clone()], &e[r.clone()]);
+        first[0] += m[0];
+        first[1] += m[1];
+        first[2] = first[2].max(m[2]);
+        first[3] = first[3].max(m[3]);
     }
+    let [sum_u, sum_e, max_u, max_e] = first;
     let lag = max_lag.min(count.saturating_sub(1));
     let estimator = estimator_sentence(count, runs.len(), lag);
     // A non-finite sample (or an overflow) makes a sum non-finite.
@@ -161,15 +168,25 @@ pub fn correlation_tests_segmented(
     let n_used = count as f64;
     let (mu, me) = (sum_u / n_used, sum_e / n_used);
     // Pass 2: the energies of u' and e', the means of the derived signals.
-    let (mut suu, mut see, mut seu) = (0.0, 0.0, 0.0);
+    let mut second = [0.0f64; 5];
     for r in &runs {
-        for (u, e) in u[r.clone()].iter().zip(&e[r.clone()]) {
-            let (u, e) = (u - mu, e - me);
-            suu += u * u;
-            see += e * e;
-            seu += e * u;
+        let m = second_moments(&u[r.clone()], &e[r.clone()], mu, me);
+        for k in 0..3 {
+            second[k] += m[k];
         }
+        second[3] = second[3].max(m[3]);
+        second[4] = second[4].max(m[4]);
     }
+    let [suu, see, seu, max_up, max_ep] = second;
+    // An energy at the rounding level of its signal (sixteen ulps of its largest term per
+    // sample) is no energy: a constant made "zero-mean" in floating point.
+    let floor = |scale: f64| n_used * (16.0 * f64::EPSILON * scale).powi(2);
+    let (floor_u, floor_e) = (floor(max_u), floor(max_e));
+    let (floor_u2, floor_e2, floor_eu) = (
+        floor(max_up * max_up),
+        floor(max_ep * max_ep),
+        floor(max_ep * max_up),
+    );
     let means = Means {
         u: mu,
         e: me,
@@ -182,21 +199,29 @@ pub fn correlation_tests_segmented(
     let band = 1.96 / n_used.sqrt();
     let l = lag as i64;
     let sym: Vec<i64> = (-l..=l).collect();
-    let normalise = |values: &[f64], sa: f64, sb: f64| -> (Vec<f64>, bool) {
-        let degenerate = !(sa > 0.0 && sb > 0.0);
+    // (values, degenerate) of the energies (sa, sb) with their rounding floors (fa, fb).
+    let normalise = |values: &[f64], (sa, fa): (f64, f64), (sb, fb): (f64, f64)| {
+        let degenerate = !(sa > fa && sb > fb);
         let norm = (sa * sb).sqrt();
-        let values = values
+        let values: Vec<f64> = values
             .iter()
             .map(|v| if degenerate { 0.0 } else { v / norm })
             .collect();
         (values, degenerate)
     };
+    // Energies with their floors.
+    let (en_u, en_e) = ((suu, floor_u), (see, floor_e));
+    let (en_u2, en_e2, en_eu) = (
+        (sums.energy_u2, floor_u2),
+        (sums.energy_e2, floor_e2),
+        (sums.energy_eu, floor_eu),
+    );
     let mut tests = Vec::with_capacity(5);
     // phi_ee is symmetric: shifts 0..L, mirrored.
     let mirrored: Vec<f64> = (-l..=l)
         .map(|k| sums.ee[k.unsigned_abs() as usize])
         .collect();
-    let (values, degenerate) = normalise(&mirrored, see, see);
+    let (values, degenerate) = normalise(&mirrored, en_e, en_e);
     tests.push(judge(
         "phi_ee",
         sym.clone(),
@@ -205,15 +230,15 @@ pub fn correlation_tests_segmented(
         degenerate,
         |tau| tau != 0,
     ));
-    for (name, values, sa, sb) in [
-        ("phi_ue", &sums.ue, suu, see),
-        ("phi_u2e", &sums.u2e, sums.energy_u2, see),
-        ("phi_u2e2", &sums.u2e2, sums.energy_u2, sums.energy_e2),
+    for (name, values, a, b) in [
+        ("phi_ue", &sums.ue, en_u, en_e),
+        ("phi_u2e", &sums.u2e, en_u2, en_e),
+        ("phi_u2e2", &sums.u2e2, en_u2, en_e2),
     ] {
-        let (values, degenerate) = normalise(values, sa, sb);
+        let (values, degenerate) = normalise(values, a, b);
         tests.push(judge(name, sym.clone(), values, band, degenerate, |_| true));
     }
-    let (values, degenerate) = normalise(&sums.eeu, sums.energy_eu, see);
+    let (values, degenerate) = normalise(&sums.eeu, en_eu, en_e);
     tests.push(judge(
         "phi_eeu",
         (0..=l).collect(),
@@ -271,6 +296,72 @@ fn runs(used: &[bool], segments: &[Range<usize>]) -> Vec<Range<usize>> {
     out
 }
 
+/// Lanes of the moment sums.
+const MOMENT_LANES: usize = 4;
+
+/// `[sum u, sum e, max |u|, max |e|]`, in lanes (vectorised).
+fn first_moments(u: &[f64], e: &[f64]) -> [f64; 4] {
+    let n = u.len().min(e.len());
+    let (cu, ru) = u[..n].as_chunks::<MOMENT_LANES>();
+    let (ce, re) = e[..n].as_chunks::<MOMENT_LANES>();
+    let mut acc = [[0.0f64; MOMENT_LANES]; 4];
+    for (x, y) in cu.iter().zip(ce) {
+        for k in 0..MOMENT_LANES {
+            acc[0][k] += x[k];
+            acc[1][k] += y[k];
+            acc[2][k] = acc[2][k].max(x[k].abs());
+            acc[3][k] = acc[3][k].max(y[k].abs());
+        }
+    }
+    let mut out = [
+        acc[0].iter().sum(),
+        acc[1].iter().sum(),
+        acc[2].iter().fold(0.0f64, |m, &x| m.max(x)),
+        acc[3].iter().fold(0.0f64, |m, &x| m.max(x)),
+    ];
+    for (x, y) in ru.iter().zip(re) {
+        out[0] += x;
+        out[1] += y;
+        out[2] = out[2].max(x.abs());
+        out[3] = out[3].max(y.abs());
+    }
+    out
+}
+
+/// With `u' = u - mu`, `e' = e - me`: `[sum u'^2, sum e'^2, sum e'u', max |u'|, max |e'|]`.
+fn second_moments(u: &[f64], e: &[f64], mu: f64, me: f64) -> [f64; 5] {
+    let n = u.len().min(e.len());
+    let (cu, ru) = u[..n].as_chunks::<MOMENT_LANES>();
+    let (ce, re) = e[..n].as_chunks::<MOMENT_LANES>();
+    let mut acc = [[0.0f64; MOMENT_LANES]; 5];
+    for (x, y) in cu.iter().zip(ce) {
+        for k in 0..MOMENT_LANES {
+            let (x, y) = (x[k] - mu, y[k] - me);
+            acc[0][k] += x * x;
+            acc[1][k] += y * y;
+            acc[2][k] += y * x;
+            acc[3][k] = acc[3][k].max(x.abs());
+            acc[4][k] = acc[4][k].max(y.abs());
+        }
+    }
+    let mut out = [
+        acc[0].iter().sum(),
+        acc[1].iter().sum(),
+        acc[2].iter().sum(),
+        acc[3].iter().fold(0.0f64, |m, &x| m.max(x)),
+        acc[4].iter().fold(0.0f64, |m, &x| m.max(x)),
+    ];
+    for (x, y) in ru.iter().zip(re) {
+        let (x, y) = (x - mu, y - me);
+        out[0] += x * x;
+        out[1] += y * y;
+        out[2] += y * x;
+        out[3] = out[3].max(x.abs());
+        out[4] = out[4].max(y.abs());
+    }
+    out
+}
+
 /// Means over the used samples: of `u` and `e`, then of `u'^2`, `e'^2` and `e'u'`.
 struct Means {
     u: f64,
@@ -308,6 +399,33 @@ const BLOCK: usize = 1024;
 /// (the block and up to L + 1 samples before and L after it, inside the run), then all lagged
 /// products whose later sample `t` lies in the block are summed. No allocation in the loop.
 fn lagged_sums(u: &[f64], e: &[f64], runs: &[Range<usize>], m: &Means, lag: usize) -> Sums {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has just been seen to support AVX2, the only requirement of the
+        // function. It runs the same operations in the same order as the portable code (plain
+        // multiplies and adds, no FMA): the results are identical, bit for bit.
+        return unsafe { lagged_sums_avx2(u, e, runs, m, lag) };
+    }
+    lagged_sums_body::<LANES>(u, e, runs, m, lag)
+}
+
+/// [`lagged_sums`] compiled for AVX2: the same 16 lanes in four 4-wide registers instead of
+/// eight 2-wide ones (about 20% faster at N = 1e5: the sums are then bound by the loads).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lagged_sums_avx2(u: &[f64], e: &[f64], runs: &[Range<usize>], m: &Means, lag: usize) -> Sums {
+    lagged_sums_body::<LANES>(u, e, runs, m, lag)
+}
+
+/// The body of [`lagged_sums`] with `LANES` accumulators per sum, inlined into each variant.
+#[inline(always)]
+fn lagged_sums_body<const LANES: usize>(
+    u: &[f64],
+    e: &[f64],
+    runs: &[Range<usize>],
+    m: &Means,
+    lag: usize,
+) -> Sums {
     let mut s = Sums {
         ee: vec![0.0; lag + 1],
         ue: vec![0.0; 2 * lag + 1],
@@ -343,9 +461,9 @@ fn lagged_sums(u: &[f64], e: &[f64], runs: &[Range<usize>], m: &Means, lag: usiz
                 beu[k] = e * u - m.eu;
             }
             let core = (t0 - w0)..(t1 - w0);
-            s.energy_u2 += dot(&bu2[core.clone()], &bu2[core.clone()]);
-            s.energy_e2 += dot(&be2[core.clone()], &be2[core.clone()]);
-            s.energy_eu += dot(&beu[core.clone()], &beu[core]);
+            s.energy_u2 += dot::<LANES>(&bu2[core.clone()], &bu2[core.clone()]);
+            s.energy_e2 += dot::<LANES>(&be2[core.clone()], &be2[core.clone()]);
+            s.energy_eu += dot::<LANES>(&beu[core.clone()], &beu[core]);
             // The pairs (t - shift, t), t in [t0, t1), both in the run, in window coordinates:
             // (start of the earlier sample, start of the later one, length).
             let pairs = |shift: i64| -> Option<(usize, usize, usize)> {
@@ -366,24 +484,29 @@ fn lagged_sums(u: &[f64], e: &[f64], runs: &[Range<usize>], m: &Means, lag: usiz
                 if let Some((a, b, len)) = pairs(shift) {
                     let k = (shift + l) as usize;
                     let (ra, rb) = (a..a + len, b..b + len);
-                    s.ue[k] += dot(&bu[ra.clone()], &be[rb.clone()]);
-                    s.u2e[k] += dot(&bu2[ra.clone()], &be[rb.clone()]);
-                    s.u2e2[k] += dot(&bu2[ra], &be2[rb]);
+                    s.ue[k] += dot::<LANES>(&bu[ra.clone()], &be[rb.clone()]);
+                    s.u2e[k] += dot::<LANES>(&bu2[ra.clone()], &be[rb.clone()]);
+                    s.u2e2[k] += dot::<LANES>(&bu2[ra], &be2[rb]);
                 }
             }
             for shift in 0..=l {
                 if let Some((a, b, len)) = pairs(shift) {
-                    s.ee[shift as usize] += dot(&be[a..a + len], &be[b..b + len]);
+                    s.ee[shift as usize] += dot::<LANES>(&be[a..a + len], &be[b..b + len]);
                 }
                 // phi_eeu at tau = shift: the earlier sample is t - 1 - tau.
                 if let Some((a, b, len)) = pairs(shift + 1) {
-                    s.eeu[shift as usize] += dot(&beu[a..a + len], &be[b..b + len]);
+                    s.eeu[shift as usize] += dot::<LANES>(&beu[a..a + len], &be[b..b + len]);
                 }
             }
             t0 = t1;
         }
     }
     s
+}
+
+/// NaN, the serde default of a missing number.
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// The sentence that says how the tests were computed.
@@ -436,7 +559,7 @@ fn judge(
     let outside: Vec<i64> = lags
         .iter()
         .zip(&values)
-        .filter(|&(&t, v)| judged(t) && !(v.abs() <= band))
+        .filter(|&(&t, &v)| judged(t) && beyond(v, band))
         .map(|(&t, _)| t)
         .collect();
     // band = 1.96 / sqrt(N): the simultaneous band scales with the same 1 / sqrt(N).
@@ -444,7 +567,7 @@ fn judge(
     let spike = lags
         .iter()
         .zip(&values)
-        .any(|(&t, v)| judged(t) && !(v.abs() <= simultaneous_band));
+        .any(|(&t, &v)| judged(t) && beyond(v, simultaneous_band));
     let pass = outside.len() as f64 <= MAX_OUTSIDE_FRACTION * count as f64 && !spike;
     CorrelationTest {
         name: name.to_owned(),
@@ -456,6 +579,11 @@ fn judge(
         pass,
         degenerate,
     }
+}
+
+/// `|v| > limit`, or `v` is NaN.
+fn beyond(v: f64, limit: f64) -> bool {
+    v.abs() > limit || v.is_nan()
 }
 
 /// The standard normal quantile `Phi^-1(p)`, `0 < p < 1`: Wichura's algorithm AS 241
@@ -510,7 +638,7 @@ fn normal_quantile(p: f64) -> f64 {
         ];
         const D: [f64; 8] = [
             1.0,
-            2.053_191_626_637_758_8,
+            2.053_191_626_637_759,
             1.676_384_830_183_803_8,
             6.897_673_349_851e-1,
             1.481_039_764_274_800_8e-1,
@@ -546,14 +674,14 @@ fn normal_quantile(p: f64) -> f64 {
     if q < 0.0 { -x } else { x }
 }
 
-/// Lanes of the vectorised sums: independent accumulators, so that the adds do not form one
-/// long dependency chain (the compiler keeps them in SIMD registers). Fused kernels (several
-/// sums sharing a signal) measured slower: the compiler spills their accumulators.
+/// Accumulators per sum: 16 measured fastest (8 leaves SSE2 adds latency-bound, 32 spills).
 const LANES: usize = 16;
 
-/// `sum a b` over the common length.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// `sum a b` over the common length, with `LANES` independent accumulators so that the adds
+/// do not form one long dependency chain (the compiler keeps them in SIMD registers). Fused
+/// kernels (several sums sharing a signal) measured slower: their accumulators spill.
+#[inline(always)]
+fn dot<const LANES: usize>(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (ca, ra) = a[..n].as_chunks::<LANES>();
     let (cb, rb) = b[..n].as_chunks::<LANES>();
@@ -660,7 +788,7 @@ mod tests {
         }
         let segments = [0..2200, 2200..2205, 2205..n];
         for (segs, lag) in [
-            (vec![0..n], 20),
+            (std::iter::once(0..n).collect(), 20),
             (segments.to_vec(), 20),
             (segments.to_vec(), 7),
         ] {
@@ -676,6 +804,35 @@ mod tests {
             let used_n = used.iter().filter(|&&b| b).count();
             assert!((report.tests[0].band - 1.96 / (used_n as f64).sqrt()).abs() < 1e-15);
         }
+    }
+
+    #[test]
+    fn dispatched_sums_equal_the_portable_ones_bit_for_bit() {
+        let (n, lag) = (10_000, 20);
+        let u: Vec<f64> = white(n, 30).iter().map(|x| x * x + 0.3 * x).collect();
+        let e = white(n, 31);
+        let runs = runs(&vec![true; n], &[0..4000, 4000..n]);
+        let m = Means {
+            u: 1.0,
+            e: 0.01,
+            u2: 2.0,
+            e2: 1.0,
+            eu: 0.1,
+        };
+        let (a, b) = (
+            lagged_sums(&u, &e, &runs, &m, lag),
+            lagged_sums_body::<LANES>(&u, &e, &runs, &m, lag),
+        );
+        for (x, y) in [
+            (&a.ee, &b.ee),
+            (&a.ue, &b.ue),
+            (&a.u2e, &b.u2e),
+            (&a.u2e2, &b.u2e2),
+            (&a.eeu, &b.eeu),
+        ] {
+            assert!(x.iter().zip(y).all(|(x, y)| x.to_bits() == y.to_bits()));
+        }
+        assert_eq!(a.energy_eu.to_bits(), b.energy_eu.to_bits());
     }
 
     #[test]
@@ -819,6 +976,48 @@ mod tests {
     }
 
     #[test]
+    fn residual_correlation_uses_the_one_step_residuals_segment_by_segment() {
+        use crate::identify::model::{ModelKind, Orders};
+        // y(t) = 0.5 y(t-1) + u(t-1) + e(t), two experiments joined.
+        let orders = Orders {
+            na: 1,
+            nb: 1,
+            nc: 0,
+            nf: 0,
+            nk: 1,
+        };
+        let m = LinearModel::new(
+            ModelKind::Arx,
+            orders,
+            vec![-0.5],
+            vec![1.0],
+            vec![],
+            vec![],
+        );
+        let parts: Vec<Dataset> = (0..2)
+            .map(|k| {
+                let (u, w) = (prbs(3000, 3 + k), white(3000, 40 + u64::from(k)));
+                let mut y = vec![0.0; u.len()];
+                for t in 1..u.len() {
+                    y[t] = 0.5 * y[t - 1] + u[t - 1] + 0.1 * w[t];
+                }
+                Dataset::new(u, y).expect("data")
+            })
+            .collect();
+        let data = Dataset::join(parts);
+        let report = residual_correlation(&m, &data, 20);
+        assert!(
+            report.estimator.contains("N = 5998 used samples (2 run(s)"),
+            "{}",
+            report.estimator
+        );
+        let p = predict(&m, &data, Mode::OneStep);
+        let direct = correlation_tests(&data.u, &p.residuals(&data.y), &p.used, 20);
+        assert_eq!(direct, report);
+        assert!(report.tests[0].pass && report.tests[1].values.iter().all(|v| v.abs() < 0.06));
+    }
+
+    #[test]
     fn odd_inputs_never_panic() {
         let r = correlation_tests(&[], &[], &[], 20);
         assert!(!r.linear_pass && r.tests.iter().all(|t| t.lags == [0] && !t.pass));
@@ -830,8 +1029,16 @@ mod tests {
         let r = correlation_tests(&[1.0; 50], &[0.0; 40], &[true; 60], usize::MAX);
         assert_eq!(r.tests[0].lags.len(), 2 * 39 + 1);
         assert!(r.tests.iter().all(|t| t.degenerate && t.pass));
-        let r =
-            correlation_tests_segmented(&[1.0; 9], &[1.0; 9], &[true; 9], &[7..3, 0..100, 2..4], 3);
+        // A constant that is not exactly zero-mean in floating point is still a constant.
+        let r = correlation_tests(&[0.1; 30], &white(30, 3), &[true; 30], 5);
+        assert!(r.tests[1].degenerate && r.tests[1].values.iter().all(|&v| v == 0.0));
+        let r = correlation_tests_segmented(
+            &[1.0; 9],
+            &[1.0; 9],
+            &[true; 9],
+            &[Range { start: 7, end: 3 }, 0..100, 2..4],
+            3,
+        );
         assert_eq!(r.tests.len(), 5);
     }
 }

@@ -1,11 +1,13 @@
 //! Validation of identified models: one-step-ahead and free-run predictions, fit metrics,
 //! and the correlation tests of Billings and Voon.
 //!
-//! - [`predict`]: [`predict()`](predict::predict) in [`Mode::OneStep`] (OSA) or
+//! - [`predict`](mod@predict): [`predict()`](predict::predict) in [`Mode::OneStep`] (OSA) or
 //!   [`Mode::FreeRun`] (MPO), segment by segment, in the model's scaled units, `yhat` raw;
-//! - [`metrics`]: SSE, MSE, RMSE, NRMSE, fit % and IAE over a prediction's used samples;
-//! - [`correlation`]: the five residual tests with the textbook estimator (means removed over
-//!   the whole record, one global normalisation, band `1.96/sqrt(N)`), said in the output.
+//! - [`metrics`](mod@metrics): [`metrics()`](metrics::metrics), SSE, MSE, RMSE, NRMSE, fit %
+//!   and IAE over a prediction's used samples;
+//! - [`correlation`]: [`correlation_tests()`], the five residual tests with the textbook
+//!   estimator (means removed over the whole record, one global normalisation, band
+//!   `1.96/sqrt(N)`), said in the output.
 
 pub mod correlation;
 pub mod metrics;

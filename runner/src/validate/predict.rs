@@ -32,8 +32,9 @@
 //! units. All arithmetic is in f64, whatever the source of the data.
 
 use crate::identify::data::Dataset;
-use crate::identify::model::LinearModel;
+use crate::identify::model::{LinearModel, Scaling};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -139,12 +140,12 @@ pub fn predict(model: &LinearModel, data: &Dataset, mode: Mode) -> Prediction {
         nk: model.orders.nk,
     };
     let (si, so) = (model.input_scaling, model.output_scaling);
-    let u: Vec<f64> = data.u[..n].iter().map(|&v| si.apply(v)).collect();
-    let y: Vec<f64> = data.y[..n].iter().map(|&v| so.apply(v)).collect();
-    // Scratch: scaled predictions, the input part x and the innovations e.
-    let mut out = vec![0.0; n];
-    let mut x = vec![0.0; n];
-    let mut e = vec![0.0; n];
+    let u = scaled(&data.u[..n], si);
+    let y = scaled(&data.y[..n], so);
+    // State kept only when read back: the input part x (with F) and the innovations e (C, OSA).
+    let mut x = vec![0.0; if p.f.is_empty() { 0 } else { n }];
+    let keep_e = !p.c.is_empty() && mode == Mode::OneStep;
+    let mut e = vec![0.0; if keep_e { n } else { 0 }];
     let mut done = 0usize;
     for seg in &data.segments {
         let (s, t) = (seg.start.max(done), seg.end.min(n));
@@ -153,25 +154,40 @@ pub fn predict(model: &LinearModel, data: &Dataset, mode: Mode) -> Prediction {
         }
         done = t;
         let r = s..t;
+        let state = |v: &[f64]| if v.is_empty() { 0..0 } else { r.clone() };
+        let (rx, re) = (state(&x), state(&e));
+        // The scaled prediction goes into yhat, then back to raw units.
         segment(
             &p,
             n0,
             mode,
             &u[r.clone()],
             &y[r.clone()],
-            &mut out[r.clone()],
-            &mut x[r.clone()],
-            &mut e[r.clone()],
+            &mut yhat[r.clone()],
+            &mut x[rx],
+            &mut e[re],
         );
-        for k in (s + n0.min(t - s))..t {
-            yhat[k] = so.invert(out[k]);
+        let first = s + n0.min(t - s);
+        yhat[s..first].copy_from_slice(&data.y[s..first]);
+        for k in first..t {
+            yhat[k] = so.invert(yhat[k]);
             used[k] = true;
         }
     }
     Prediction { yhat, used }
 }
 
-/// One segment, in scaled units: `out[t]` is the prediction from `t = n0` on.
+/// The signal in the model's units (borrowed when the scaling is the identity).
+fn scaled(raw: &[f64], s: Scaling) -> Cow<'_, [f64]> {
+    if s == Scaling::IDENTITY {
+        Cow::Borrowed(raw)
+    } else {
+        Cow::Owned(raw.iter().map(|&v| s.apply(v)).collect())
+    }
+}
+
+/// One segment, in scaled units: `out[t]` is the prediction from `t = n0` on (before: `y`).
+/// `x` is empty when F is, `e` when C is or in free run: then they are not kept.
 #[allow(clippy::too_many_arguments)]
 fn segment(
     p: &Polys<'_>,
@@ -186,12 +202,16 @@ fn segment(
     let len = y.len();
     let start = n0.min(len);
     for t in 0..start {
-        let mut xt = y[t];
-        for (i, &ai) in p.a.iter().enumerate().take(t) {
-            xt += ai * y[t - 1 - i];
+        if !x.is_empty() {
+            let mut xt = y[t];
+            for (i, &ai) in p.a.iter().enumerate().take(t) {
+                xt += ai * y[t - 1 - i];
+            }
+            x[t] = xt;
         }
-        x[t] = xt;
-        e[t] = 0.0;
+        if !e.is_empty() {
+            e[t] = 0.0;
+        }
         out[t] = y[t];
     }
     for t in start..len {
@@ -200,20 +220,24 @@ fn segment(
         for (j, &bj) in p.b.iter().enumerate() {
             xt += bj * u[t - p.nk - j];
         }
-        for (i, &fi) in p.f.iter().enumerate() {
-            xt -= fi * x[t - 1 - i];
+        if !x.is_empty() {
+            for (i, &fi) in p.f.iter().enumerate() {
+                xt -= fi * x[t - 1 - i];
+            }
+            x[t] = xt;
         }
-        x[t] = xt;
         let mut yt = xt;
         match mode {
             Mode::OneStep => {
                 for (i, &ai) in p.a.iter().enumerate() {
                     yt -= ai * y[t - 1 - i];
                 }
-                for (k, &ck) in p.c.iter().enumerate() {
-                    yt += ck * e[t - 1 - k];
+                if !e.is_empty() {
+                    for (k, &ck) in p.c.iter().enumerate() {
+                        yt += ck * e[t - 1 - k];
+                    }
+                    e[t] = y[t] - yt;
                 }
-                e[t] = y[t] - yt;
             }
             Mode::FreeRun => {
                 for (i, &ai) in p.a.iter().enumerate() {
@@ -228,9 +252,10 @@ fn segment(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::identify::model::{ModelKind, Orders, Scaling};
+    use crate::identify::model::{ModelKind, Orders};
     use crate::validate::correlation::correlation_tests;
     use crate::validate::test_signals::{Rng, prbs};
+    use std::ops::Range;
 
     fn orders(na: usize, nb: usize, nc: usize, nf: usize, nk: usize) -> Orders {
         Orders { na, nb, nc, nf, nk }
@@ -454,7 +479,7 @@ mod tests {
             Dataset {
                 u: vec![1.0; 5],
                 y: vec![1.0; 3],
-                segments: vec![0..9, 1..2, 4..1],
+                segments: vec![0..9, 1..2, Range { start: 4, end: 1 }],
             },
             Dataset {
                 u: vec![1.0; 4],
@@ -464,7 +489,7 @@ mod tests {
             Dataset {
                 u: vec![1.0, f64::NAN, 3.0, 4.0],
                 y: vec![1e308; 4],
-                segments: vec![0..4],
+                segments: std::iter::once(0..4).collect(),
             },
         ] {
             for mode in [Mode::OneStep, Mode::FreeRun] {
