@@ -61,6 +61,9 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
     file.commit()
 }
 
+/// Size of the chunks rows are written to the file in.
+const CHUNK: usize = 1 << 16;
+
 /// A CSV recorder: a header of quoted names, then one row per recorded point.
 pub struct CsvSink {
     file: AtomicFile,
@@ -80,14 +83,19 @@ impl CsvSink {
         writeln!(file.writer(), "{}", header.join(","))?;
         Ok(CsvSink {
             file,
-            line: Vec::with_capacity(256),
+            line: Vec::with_capacity(CHUNK + 4096),
             keep: keep.then(Vec::new),
         })
     }
 
     /// Flushes and renames the file into place.
     pub fn commit(self) -> std::io::Result<Option<Vec<Vec<f64>>>> {
-        let CsvSink { file, keep, .. } = self;
+        let CsvSink {
+            mut file,
+            keep,
+            line,
+        } = self;
+        file.writer().write_all(&line)?;
         file.commit()?;
         Ok(keep)
     }
@@ -96,9 +104,18 @@ impl CsvSink {
 /// Appends the shortest text that reads back as exactly `x`.
 fn push_number(line: &mut Vec<u8>, x: f64) {
     if x.is_finite() {
-        let mut buffer = ryu::Buffer::new();
-        let text = buffer.format_finite(x);
-        line.extend_from_slice(text.strip_suffix(".0").unwrap_or(text).as_bytes());
+        // ryu writes at most 24 bytes; formatting straight into the line saves a copy per value.
+        line.reserve(24);
+        let start = line.len();
+        // SAFETY: 24 bytes are reserved past `start`, and `format64` writes at most 24 bytes of
+        // ASCII there and returns how many, so the new length covers only initialised bytes.
+        unsafe {
+            let written = ryu::raw::format64(x, line.as_mut_ptr().add(start));
+            line.set_len(start + written);
+        }
+        if line.ends_with(b".0") {
+            line.truncate(line.len() - 2);
+        }
     } else if x.is_nan() {
         line.extend_from_slice(b"nan");
     } else if x > 0.0 {
@@ -110,14 +127,17 @@ fn push_number(line: &mut Vec<u8>, x: f64) {
 
 impl Sink for CsvSink {
     fn row(&mut self, time: f64, values: &[f64]) -> std::io::Result<()> {
-        self.line.clear();
+        // Rows gather in `line` and go to the file in chunks of about 64 KiB.
         push_number(&mut self.line, time);
         for &v in values {
             self.line.push(b',');
             push_number(&mut self.line, v);
         }
         self.line.push(b'\n');
-        self.file.writer().write_all(&self.line)?;
+        if self.line.len() >= CHUNK {
+            self.file.writer().write_all(&self.line)?;
+            self.line.clear();
+        }
         if let Some(rows) = &mut self.keep {
             let mut row = Vec::with_capacity(values.len() + 1);
             row.push(time);
