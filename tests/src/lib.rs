@@ -76,13 +76,20 @@ impl Log {
             g.push(entry);
         }
     }
+    /// Every message so far, emptying the log.
+    pub fn take(&self) -> Vec<LogEntry> {
+        self.0
+            .lock()
+            .map(|mut g| std::mem::take(&mut *g))
+            .unwrap_or_default()
+    }
 }
 
 /// Reads a C string the FMU passed, copying it at once.
 ///
 /// # Safety
 /// `p` must be NULL or a valid NUL-terminated string.
-unsafe fn copy(p: *const c_char) -> String {
+pub unsafe fn copy(p: *const c_char) -> String {
     if p.is_null() {
         return String::new();
     }
@@ -128,7 +135,11 @@ unsafe extern "C" fn fmi2_sink(
     }
 }
 
-unsafe extern "C" fn fmi3_logger(
+/// An FMI 3 `logMessage` callback whose instance environment is a [`Log`].
+///
+/// # Safety
+/// `env` must be NULL or point to a live [`Log`]; the strings must be valid for the call.
+pub unsafe extern "C" fn fmi3_logger(
     env: *mut c_void,
     status: c_int,
     category: *const c_char,
@@ -144,6 +155,54 @@ unsafe extern "C" fn fmi3_logger(
                 message: copy(message),
             });
         }
+    }
+}
+
+/// An FMI 2 callback struct whose logger (through the C shim) records into a [`Log`];
+/// keep it alive as long as the instance it was passed to.
+pub struct Fmi2Logging {
+    /// The messages.
+    pub log: Box<Log>,
+    _shim: Box<ShimEnv>,
+    callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Fmi2Logging {
+    /// A new, empty log and the callbacks that fill it.
+    pub fn new() -> Fmi2Logging {
+        let log = Box::new(Log::default());
+        let mut shim = Box::new(ShimEnv {
+            sink: fmi2_sink,
+            rust: &*log,
+        });
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            // SAFETY: the shim has exactly the logger's (variadic) signature.
+            logger: Some(unsafe {
+                std::mem::transmute::<*const (), airmotor_fmu::fmi::logger::Fmi2Logger>(
+                    host_fmi2_logger as *const (),
+                )
+            }),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: (&mut *shim as *mut ShimEnv).cast(),
+        });
+        Fmi2Logging {
+            log,
+            _shim: shim,
+            callbacks,
+        }
+    }
+
+    /// The callbacks to pass to `fmi2Instantiate`.
+    pub fn callbacks(&self) -> *const fmi2CallbackFunctions {
+        &*self.callbacks
+    }
+}
+
+impl Default for Fmi2Logging {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -250,32 +309,12 @@ impl Fmu {
         token: Option<&str>,
         logging_on: bool,
     ) -> Result<Instance<'_>, Box<Log>> {
-        let log = Box::new(Log::default());
-        let token = CString::new(
-            token
-                .map(str::to_owned)
-                .unwrap_or_else(|| self.spec.token()),
-        )
-        .expect("token");
+        let logging = Fmi2Logging::new();
+        let token =
+            CString::new(token.map(str::to_owned).unwrap_or_else(|| self.token())).expect("token");
         let name = CString::new(name).expect("name");
-        let mut shim = Box::new(ShimEnv {
-            sink: fmi2_sink,
-            rust: &*log,
-        });
         let handle = match self.version {
             Version::Fmi2 => {
-                let callbacks = fmi2CallbackFunctions {
-                    // SAFETY: the shim has exactly the logger's (variadic) signature.
-                    logger: Some(unsafe {
-                        std::mem::transmute::<*const (), airmotor_fmu::fmi::logger::Fmi2Logger>(
-                            host_fmi2_logger as *const (),
-                        )
-                    }),
-                    allocateMemory: None,
-                    freeMemory: None,
-                    stepFinished: None,
-                    componentEnvironment: (&mut *shim as *mut ShimEnv).cast(),
-                };
                 // SAFETY: exact FMI 2 signature; all pointers are valid for the call.
                 unsafe {
                     let f: fmi2::types::fmi2InstantiateTYPE = self.symbol("fmi2Instantiate");
@@ -284,7 +323,7 @@ impl Fmu {
                         fmi2::FMI2_CO_SIMULATION,
                         token.as_ptr(),
                         c"file:///tmp/resources/".as_ptr(),
-                        &callbacks,
+                        logging.callbacks(),
                         0,
                         c_int::from(logging_on),
                     )
@@ -305,7 +344,7 @@ impl Fmu {
                         false,
                         std::ptr::null(),
                         0,
-                        (&*log as *const Log).cast_mut().cast(),
+                        (&*logging.log as *const Log).cast_mut().cast(),
                         Some(fmi3_logger),
                         None,
                     )
@@ -313,13 +352,12 @@ impl Fmu {
             }
         };
         if handle.is_null() {
-            return Err(log);
+            return Err(logging.log);
         }
         Ok(Instance {
             fmu: self,
             handle,
-            log,
-            _shim: shim,
+            logging,
         })
     }
 }
@@ -328,9 +366,7 @@ impl Fmu {
 pub struct Instance<'a> {
     fmu: &'a Fmu,
     handle: *mut c_void,
-    /// Every message the instance logged.
-    pub log: Box<Log>,
-    _shim: Box<ShimEnv>,
+    logging: Fmi2Logging,
 }
 
 /// A status code as returned by the FMU (0 OK ... 4 Fatal).
@@ -354,6 +390,11 @@ macro_rules! call {
 }
 
 impl Instance<'_> {
+    /// Every message the instance logged.
+    pub fn log(&self) -> &Log {
+        &self.logging.log
+    }
+
     /// The raw handle, for tests that call functions directly.
     pub fn handle(&self) -> *mut c_void {
         self.handle
@@ -623,7 +664,7 @@ pub fn simulate(
             if inst.set_real(&name, v) != 0 {
                 return Err(format!(
                     "set {name} = {v} at t = {t} failed: {:?}",
-                    inst.log.entries().last()
+                    inst.log().entries().last()
                 ));
             }
         }
@@ -632,14 +673,14 @@ pub fn simulate(
     if inst.enter_initialization(start, Some(stop)) != 0 {
         return Err(format!(
             "enter initialization failed: {:?}",
-            inst.log.entries()
+            inst.log().entries()
         ));
     }
     apply(start)?;
     if inst.exit_initialization() != 0 {
         return Err(format!(
             "exit initialization failed: {:?}",
-            inst.log.entries()
+            inst.log().entries()
         ));
     }
     let mut names = vec!["time".to_owned()];
@@ -661,7 +702,7 @@ pub fn simulate(
         if inst.do_step(t, next - t) != 0 {
             return Err(format!(
                 "doStep at t = {t} failed: {:?}",
-                inst.log.entries()
+                inst.log().entries()
             ));
         }
         rows.push(record(next)?);

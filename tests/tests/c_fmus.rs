@@ -4,15 +4,16 @@
 //! stops, fails and warns; both keep to their state machines. Then the malformed archives are
 //! checked to be broken in exactly the one way they claim.
 
+use airmotor_fmu::fmi::fmi2::fmi2CallbackFunctions;
+use airmotor_fmu::fmi::fmi3::fmi3LogMessageCallback;
 use fmu_host::fixtures::{self, Malformed, counter, integrator};
-use fmu_host::{FMI2_FUNCTIONS, FMI3_FUNCTIONS};
+use fmu_host::{FMI2_FUNCTIONS, FMI3_FUNCTIONS, Fmi2Logging, Log, LogEntry, copy, fmi3_logger};
 use libloading::Library;
 use std::collections::BTreeMap;
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_char, c_int, c_void};
 use std::io::Read;
 use std::path::Path;
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 // ---------------------------------------------------------------- loading and logging
 
@@ -64,99 +65,14 @@ impl Loaded {
     }
 }
 
-/// One message an FMU logged.
-#[derive(Debug, Clone, PartialEq)]
-struct Message {
-    status: i32,
-    category: String,
-    format: String,
-    message: String,
-}
-
-#[derive(Debug, Default)]
-struct Log(Mutex<Vec<Message>>);
-
-impl Log {
-    fn push(&self, m: Message) {
-        self.0.lock().expect("log").push(m);
-    }
-    fn take(&self) -> Vec<Message> {
-        std::mem::take(&mut *self.0.lock().expect("log"))
-    }
-}
-
-/// Copies a C string the FMU passed.
-///
-/// # Safety
-/// `p` must be NULL or a valid NUL-terminated string.
-unsafe fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        return String::new();
-    }
-    // SAFETY: guaranteed by the caller.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
 // ---------------------------------------------------------------- FMI 2.0 (Counter)
-
-type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-/// fmi2CallbackFunctions.
-#[repr(C)]
-struct Callbacks2 {
-    logger: Option<Fmi2Logger>,
-    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    component_environment: *mut c_void,
-}
-
-/// The environment of the C shim in `src/fmi2_logger.c`: it formats each message and hands it
-/// to `sink`.
-#[repr(C)]
-struct ShimEnv {
-    sink: unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char, *const c_char),
-    rust: *const Log,
-}
-
-unsafe extern "C" {
-    fn host_fmi2_logger(
-        env: *mut c_void,
-        instance: *const c_char,
-        status: c_int,
-        category: *const c_char,
-        format: *const c_char,
-        ...
-    );
-}
-
-unsafe extern "C" fn sink2(
-    rust: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: `rust` is the Log the instance owns; the strings are valid for the call.
-    unsafe {
-        if let Some(log) = rust.cast::<Log>().as_ref() {
-            log.push(Message {
-                status,
-                category: text(category),
-                format: text(format),
-                message: text(message),
-            });
-        }
-    }
-}
 
 type Instantiate2 = unsafe extern "C" fn(
     *const c_char,
     c_int,
     *const c_char,
     *const c_char,
-    *const Callbacks2,
+    *const fmi2CallbackFunctions,
     c_int,
     c_int,
 ) -> *mut c_void;
@@ -178,9 +94,7 @@ const ERROR: i32 = 3;
 struct Counter<'a> {
     fmu: &'a Loaded,
     handle: *mut c_void,
-    log: Box<Log>,
-    _shim: Box<ShimEnv>,
-    _callbacks: Box<Callbacks2>,
+    logging: Fmi2Logging,
 }
 
 impl<'a> Counter<'a> {
@@ -189,19 +103,8 @@ impl<'a> Counter<'a> {
         guid: &str,
         fmu_type: c_int,
         logging: bool,
-    ) -> Result<Counter<'a>, Vec<Message>> {
-        let log = Box::new(Log::default());
-        let mut shim = Box::new(ShimEnv {
-            sink: sink2,
-            rust: &*log,
-        });
-        let callbacks = Box::new(Callbacks2 {
-            logger: Some(host_fmi2_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: (&mut *shim as *mut ShimEnv).cast(),
-        });
+    ) -> Result<Counter<'a>, Vec<LogEntry>> {
+        let logging_cb = Fmi2Logging::new();
         let guid = CString::new(guid).expect("guid");
         // SAFETY: the standard's signature; every pointer is valid for the call.
         let handle = unsafe {
@@ -211,20 +114,18 @@ impl<'a> Counter<'a> {
                 fmu_type,
                 guid.as_ptr(),
                 c"file:///tmp/resources".as_ptr(),
-                &*callbacks,
+                logging_cb.callbacks(),
                 0,
                 c_int::from(logging),
             )
         };
         if handle.is_null() {
-            return Err(log.take());
+            return Err(logging_cb.log.take());
         }
         Ok(Counter {
             fmu,
             handle,
-            log,
-            _shim: shim,
-            _callbacks: callbacks,
+            logging: logging_cb,
         })
     }
 
@@ -298,7 +199,7 @@ impl<'a> Counter<'a> {
             .get::<usize>("fmi2GetString", vr)
             .expect("fmi2GetString") as *const c_char;
         // SAFETY: the FMU returns a NUL-terminated string valid until its next call.
-        unsafe { text(p) }
+        unsafe { copy(p) }
     }
 
     fn set_string(&self, vr: u32, value: &str) -> i32 {
@@ -344,7 +245,7 @@ impl<'a> Counter<'a> {
 
     /// The last error message logged.
     fn last_error(&self) -> String {
-        let log = self.log.take();
+        let log = self.logging.log.take();
         let error = log.iter().rev().find(|m| m.status >= ERROR);
         error.map(|m| m.message.clone()).unwrap_or_default()
     }
@@ -382,7 +283,7 @@ fn counter_counts_toggles_and_echoes() {
     assert_eq!(c.do_step(t, 0.3), OK);
     assert_eq!(c.integer(counter::COUNTER), 8);
     assert_eq!(c.string(counter::ECHO), "tick:8");
-    let log = c.log.take();
+    let log = c.logging.log.take();
     assert_eq!(log.len(), 8, "{log:?}");
     for m in &log {
         assert_eq!(
@@ -435,7 +336,12 @@ fn counter_terminate_at_discards_and_terminates() {
         c.status::<c_int>("fmi2GetStatus", FMI2_DO_STEP_STATUS),
         Ok(DISCARD)
     );
-    let discard = c.log.take().into_iter().find(|m| m.status == DISCARD);
+    let discard = c
+        .logging
+        .log
+        .take()
+        .into_iter()
+        .find(|m| m.status == DISCARD);
     assert!(
         discard.is_some_and(|m| m.category == "logStatusDiscard" && m.message.contains("terminate_at"))
     );
@@ -540,7 +446,7 @@ fn counter_logging_follows_set_debug_logging() {
     let c = Counter::new(&fmu, true);
     assert_eq!(c.set::<f64>("fmi2SetReal", counter::PERIOD, 0.005), OK);
     assert_eq!(c.initialize(), WARNING);
-    let log = c.log.take();
+    let log = c.logging.log.take();
     assert_eq!(log.len(), 1);
     assert_eq!(
         (log[0].status, log[0].category.as_str()),
@@ -551,20 +457,20 @@ fn counter_logging_follows_set_debug_logging() {
     let c = Counter::new(&fmu, false);
     assert_eq!(c.initialize(), OK);
     assert_eq!(c.do_step(0.0, 0.1), OK);
-    assert!(c.log.take().is_empty());
+    assert!(c.logging.log.take().is_empty());
     assert_eq!(c.set_debug_logging(true, &["logEvents"]), OK);
     assert_eq!(c.do_step(0.1, 0.1), OK);
-    let log = c.log.take();
+    let log = c.logging.log.take();
     assert_eq!(log.len(), 1);
     assert_eq!(log[0].message, "counter = 2 at t = 0.2");
     assert_eq!(c.set_debug_logging(false, &[]), OK);
     assert_eq!(c.do_step(0.1 + 0.1, 0.1), OK);
-    assert!(c.log.take().is_empty());
+    assert!(c.logging.log.take().is_empty());
     assert_eq!(c.set_debug_logging(true, &["logNothing"]), ERROR);
     assert!(c.last_error().contains("logNothing"));
     assert_eq!(c.set_debug_logging(true, &["logAll"]), OK);
     assert_eq!(c.do_step(0.1 + 0.1 + 0.1, 0.1), OK);
-    assert_eq!(c.log.take().len(), 1);
+    assert_eq!(c.logging.log.take().len(), 1);
 }
 
 #[test]
@@ -576,8 +482,8 @@ fn counter_exports_the_whole_api_and_refuses_what_it_lacks() {
     // SAFETY: fmi2GetVersion / fmi2GetTypesPlatform return static strings.
     unsafe {
         type F = unsafe extern "C" fn() -> *const c_char;
-        assert_eq!(text(fmu.sym::<F>("fmi2GetVersion")()), "2.0");
-        assert_eq!(text(fmu.sym::<F>("fmi2GetTypesPlatform")()), "default");
+        assert_eq!(copy(fmu.sym::<F>("fmi2GetVersion")()), "2.0");
+        assert_eq!(copy(fmu.sym::<F>("fmi2GetTypesPlatform")()), "default");
     }
     let c = Counter::new(&fmu, false);
     assert_eq!(c.initialize(), OK);
@@ -605,26 +511,6 @@ fn counter_exports_the_whole_api_and_refuses_what_it_lacks() {
 
 // ---------------------------------------------------------------- FMI 3.0 (Integrator)
 
-unsafe extern "C" fn log3(
-    env: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: `env` is the Log the instance owns; the strings are valid for the call.
-    unsafe {
-        if let Some(log) = env.cast::<Log>().as_ref() {
-            log.push(Message {
-                status,
-                category: text(category),
-                format: String::new(),
-                message: text(message),
-            });
-        }
-    }
-}
-
-type Log3 = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
 type IntermediateUpdate3 =
     unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut bool, *mut f64);
 type InstantiateCs3 = unsafe extern "C" fn(
@@ -638,7 +524,7 @@ type InstantiateCs3 = unsafe extern "C" fn(
     *const u32,
     usize,
     *mut c_void,
-    Option<Log3>,
+    fmi3LogMessageCallback,
     Option<IntermediateUpdate3>,
 ) -> *mut c_void;
 type Only3 = unsafe extern "C" fn(*mut c_void) -> c_int;
@@ -676,7 +562,7 @@ impl<'a> Integrator<'a> {
         token: &str,
         logging: bool,
         event_mode: bool,
-    ) -> Result<Integrator<'a>, Vec<Message>> {
+    ) -> Result<Integrator<'a>, Vec<LogEntry>> {
         let log = Box::new(Log::default());
         let token = CString::new(token).expect("token");
         // SAFETY: the standard's signature; every pointer is valid for the call.
@@ -692,7 +578,7 @@ impl<'a> Integrator<'a> {
                 null(),
                 0,
                 (&*log as *const Log).cast_mut().cast(),
-                Some(log3),
+                Some(fmi3_logger),
                 None,
             )
         };
@@ -787,7 +673,7 @@ impl<'a> Integrator<'a> {
             .get::<usize>("fmi3GetString", vr)
             .expect("fmi3GetString") as *const c_char;
         // SAFETY: the FMU returns a NUL-terminated string valid until its next call.
-        unsafe { text(p) }
+        unsafe { copy(p) }
     }
 
     fn last_error(&self) -> String {
@@ -1009,7 +895,7 @@ fn integrator_exports_the_whole_api_and_refuses_what_it_lacks() {
     // SAFETY: fmi3GetVersion returns a static string.
     unsafe {
         type F = unsafe extern "C" fn() -> *const c_char;
-        assert_eq!(text(fmu.sym::<F>("fmi3GetVersion")()), "3.0");
+        assert_eq!(copy(fmu.sym::<F>("fmi3GetVersion")()), "3.0");
     }
     let log = Box::new(Log::default());
     type InstantiateMe3 = unsafe extern "C" fn(
@@ -1019,7 +905,7 @@ fn integrator_exports_the_whole_api_and_refuses_what_it_lacks() {
         bool,
         bool,
         *mut c_void,
-        Option<Log3>,
+        fmi3LogMessageCallback,
     ) -> *mut c_void;
     let token = CString::new(integrator::TOKEN).expect("token");
     // SAFETY: the standard's signature; every pointer is valid for the call.
@@ -1031,7 +917,7 @@ fn integrator_exports_the_whole_api_and_refuses_what_it_lacks() {
             false,
             false,
             (&*log as *const Log).cast_mut().cast(),
-            Some(log3),
+            Some(fmi3_logger),
         )
     };
     assert!(handle.is_null());

@@ -18,7 +18,7 @@ fn instance<'a>(fmu: &'a Fmu, logging: bool) -> Instance<'a> {
 }
 
 fn last_error(inst: &Instance<'_>) -> String {
-    inst.log
+    inst.log()
         .entries()
         .iter()
         .rev()
@@ -336,18 +336,18 @@ fn the_fmi2_logger_always_gets_a_percent_s_format_and_categories_are_honoured() 
     assert!(last_error(&inst).contains("unknown log category `noSuchCategory`"));
     assert_eq!(inst.reset(), 0);
     assert_eq!(inst.initialize(0.0), 0);
-    let before = inst.log.entries().len();
+    let before = inst.log().entries().len();
     for k in 0..100 {
         assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), 0);
     }
     assert_eq!(
-        inst.log.entries().len(),
+        inst.log().entries().len(),
         before,
         "logging is off: nothing but errors"
     );
     assert_eq!(inst.set_debug_logging(true, &["logCalls"]), 0);
     assert_eq!(inst.do_step(1.0, 0.01), 0);
-    let entries = inst.log.entries();
+    let entries = inst.log().entries();
     let calls: Vec<_> = entries
         .iter()
         .filter(|e| e.category == "logCalls")
