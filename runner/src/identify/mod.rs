@@ -6,10 +6,12 @@ pub mod armax;
 pub mod arx;
 pub mod data;
 pub mod model;
+pub mod narx;
 pub mod oe;
 pub mod order;
 pub mod pem;
 pub mod rls;
+pub mod rng;
 pub mod spec;
 pub mod study;
 
