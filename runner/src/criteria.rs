@@ -122,7 +122,31 @@ fn lookup<'a>(summary: &'a serde_json::Value, path: &str) -> Result<&'a serde_js
     Ok(here)
 }
 
-/// Evaluates `PATH OP VALUE` against the summary.
+/// The bound `PATH` or `FACTOR * PATH` (e.g. `0.7 * identify.low_armax.test.mpo.mse`): a
+/// value of the same summary, so that one model can be judged against another.
+fn relative_bound(summary: &serde_json::Value, text: &str) -> Result<serde_json::Value, String> {
+    let (factor, path) = match text.split_once('*') {
+        Some((k, p)) => {
+            let k: f64 = k
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{}` is not a number", k.trim()))?;
+            (Some(k), p.trim())
+        }
+        None => (None, text.trim()),
+    };
+    let value = lookup(summary, path)?;
+    match factor {
+        None => Ok(value.clone()),
+        Some(k) => value
+            .as_f64()
+            .map(|v| serde_json::json!(k * v))
+            .ok_or_else(|| format!("`{path}` is {value}, not a number")),
+    }
+}
+
+/// Evaluates `PATH OP BOUND` against the summary; BOUND is a JSON value, another summary
+/// path, or `FACTOR * PATH`.
 pub fn check(
     summary: &serde_json::Value,
     name: &str,
@@ -141,11 +165,15 @@ pub fn check(
                 OPS.join(" ")
             ))
         })?;
-    let bound: serde_json::Value = serde_json::from_str(value).map_err(|_| {
-        fail(format!(
-            "`{value}` is not a number, true, false or a \"string\""
-        ))
-    })?;
+    let bound = match serde_json::from_str::<serde_json::Value>(value) {
+        Ok(v) => v,
+        Err(_) => relative_bound(summary, value).map_err(|e| {
+            fail(format!(
+                "`{value}` is not a number, true, false, a \"string\", a summary path or \
+                 `FACTOR * PATH`: {e}"
+            ))
+        })?,
+    };
     let measured = lookup(summary, path).map_err(fail)?.clone();
     let pass = compare(&measured, op, &bound).ok_or_else(|| {
         fail(format!(
@@ -296,6 +324,45 @@ mod tests {
         );
         let e = check(&summary, "c", "identify.lwo.test >= 1").expect_err("typo");
         assert!(e.message.contains("did you mean `low`?"), "{e}");
+    }
+
+    #[test]
+    fn one_model_is_judged_against_another() {
+        let summary = serde_json::json!({"identify": {
+            "rbf": {"mse": 0.6, "tests_passed": 5},
+            "armax": {"mse": 1.0, "tests_passed": 3}}});
+        let r = check(
+            &summary,
+            "c",
+            "identify.rbf.mse <= 0.7 * identify.armax.mse",
+        )
+        .expect("ok");
+        assert!(r.pass);
+        assert_eq!(r.bound, serde_json::json!(0.7));
+        assert!(
+            !check(
+                &summary,
+                "c",
+                "identify.rbf.mse <= 0.5 * identify.armax.mse"
+            )
+            .expect("ok")
+            .pass
+        );
+        assert!(
+            check(
+                &summary,
+                "c",
+                "identify.rbf.tests_passed > identify.armax.tests_passed"
+            )
+            .expect("ok")
+            .pass
+        );
+        let e =
+            check(&summary, "c", "identify.rbf.mse <= 0.7 * identify.armx.mse").expect_err("typo");
+        assert!(e.message.contains("did you mean `armax`?"), "{e}");
+        let e =
+            check(&summary, "c", "identify.rbf.mse <= x * identify.armax.mse").expect_err("factor");
+        assert!(e.message.contains("`x` is not a number"), "{e}");
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //! criterion failed, 2 for an error (one line on stderr).
 
 use airmotor_runner::identify::data::from_csv;
-use airmotor_runner::identify::model::LinearModel;
+use airmotor_runner::identify::model::Identified;
+use airmotor_runner::identify::progress::TerminalProgress;
 use airmotor_runner::identify::spec::ModelSpec;
 use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Log};
@@ -60,7 +61,7 @@ enum Command {
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
     },
-    /// Identify linear models from input/output data in a CSV file, and validate them.
+    /// Identify linear and nonlinear (NARX) models from input/output data in a CSV file, and validate them.
     Identify {
         /// The CSV file (header row; `time` optional).
         data: PathBuf,
@@ -70,7 +71,7 @@ enum Command {
         /// Output column.
         #[arg(long)]
         output: String,
-        /// A model, `KIND:key=value,...` (repeatable): arx, armax, oe, rls, arx-orders.
+        /// A model, `KIND:key=value,...` (repeatable): arx, armax, oe, rls, arx-orders, rbf, rrbf, grnn, mlp, anfis, poly.
         #[arg(long = "model", value_name = "SPEC", required = true)]
         models: Vec<String>,
         /// Fraction of the samples for estimation; the rest tests.
@@ -116,7 +117,7 @@ enum Command {
         /// `osa` (one step ahead) or `free-run`.
         #[arg(long, default_value = "free-run")]
         mode: String,
-        /// Write time, measured and predicted output here.
+        /// Write the measured and the predicted output here (CSV, one row per data row).
         #[arg(long)]
         output_file: Option<PathBuf>,
     },
@@ -168,7 +169,7 @@ fn identify(
             .with_context(|| format!("--select-output {range}: {high} is not a number"))?;
         dataset = dataset.select_output_range(low, high);
     }
-    let report = study::run(&dataset, &specs, &options)?;
+    let report = study::run_with(&dataset, &specs, &options, &mut TerminalProgress::auto())?;
     print!("{}", study::table(&report));
     if let Some(path) = json {
         write_atomic(path, &serde_json::to_vec_pretty(&report)?)
@@ -195,7 +196,7 @@ fn predict(
 ) -> Result<u8> {
     let text =
         std::fs::read_to_string(model).with_context(|| format!("reading {}", model.display()))?;
-    let model: LinearModel = serde_json::from_str(&text).with_context(|| {
+    let model: Identified = serde_json::from_str(&text).with_context(|| {
         format!(
             "{}: not a model saved by `airmotor identify --save-models`",
             model.display()
@@ -207,7 +208,7 @@ fn predict(
         other => anyhow::bail!("--mode {other}: use osa or free-run"),
     };
     let dataset = from_csv(data, input, output, (None, None))?;
-    let prediction = airmotor_runner::validate::predict::predict(&model, &dataset, mode);
+    let prediction = airmotor_runner::validate::Predictor::predict(&model, &dataset, mode);
     let m =
         airmotor_runner::validate::metrics::metrics(&dataset.y, &prediction.yhat, &prediction.used);
     println!(

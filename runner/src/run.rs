@@ -250,6 +250,19 @@ pub fn run_loaded(
         summary.passed &= result.pass;
         summary.criteria.push(result);
     }
+    if !summary.identify.is_empty() {
+        let path = out_dir.join("comparison.md");
+        let models: Vec<ModelReport> = summary.identify.values().cloned().collect();
+        let text = format!(
+            "# Models of `{}`\n\nFits in % (100 (1 - |y - yhat| / |y - mean y|)) on the estimation and \
+             test sets, one step ahead (OSA) and free run (MPO); the five correlation tests on the \
+             estimation residuals; training time on this machine (the only figure that changes \
+             from run to run).\n\n{}",
+            scenario.file.display(),
+            study::comparison(&models)
+        );
+        write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+    }
     let json_path = out_dir.join("summary.json");
     let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     write_atomic(&json_path, &json).map_err(io(&json_path))?;
@@ -308,6 +321,12 @@ fn identify(
         remove_offset: spec.remove_offset,
         lags: spec.lags,
     };
-    let report = study::run(&data, &specs, &options).map_err(|e| fail(e.0))?;
+    let report = study::run_with(
+        &data,
+        &specs,
+        &options,
+        &mut crate::identify::progress::TerminalProgress::auto(),
+    )
+    .map_err(|e| fail(e.0))?;
     Ok((report.models, report.order_selection))
 }

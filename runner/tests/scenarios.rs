@@ -173,3 +173,38 @@ fn the_study_scenario_identifies_and_its_criteria_hold() {
             .is_some_and(|r| r.trajectory.len() > 400)
     );
 }
+
+#[test]
+fn the_nonlinear_study_beats_the_linear_models_reproducibly() {
+    let file = root().join("scenarios/study_nonlinear.toml");
+    let (a, b) = (
+        tempfile::tempdir().expect("a"),
+        tempfile::tempdir().expect("b"),
+    );
+    let first = run_scenario(&file, a.path(), Arc::new(Log::new(false))).expect("first");
+    run_scenario(&file, b.path(), Arc::new(Log::new(false))).expect("second");
+    let s = &first.summary;
+    assert!(s.passed, "{:?}", s.criteria);
+    assert_eq!(s.criteria.len(), 9);
+    let kinds: std::collections::BTreeSet<&str> =
+        s.identify.values().map(|m| m.kind.as_str()).collect();
+    for kind in [
+        "arx", "armax", "rls", "rbf", "grnn", "mlp", "anfis", "rrbf", "poly",
+    ] {
+        assert!(kinds.contains(kind), "{kind} missing: {kinds:?}");
+    }
+    for m in s.identify.values() {
+        assert_eq!(m.correlation.len(), 5, "{}: all five tests", m.name);
+        assert!(
+            m.test.mpo.mse.is_finite(),
+            "{}: free run stays finite",
+            m.name
+        );
+    }
+    // Bit for bit: the same scenario and seeds give the same models and the same summary.
+    let read = |d: &tempfile::TempDir, f: &str| std::fs::read(d.path().join(f)).expect(f);
+    assert_eq!(read(&a, "summary.json"), read(&b, "summary.json"));
+    assert_eq!(read(&a, "results.csv"), read(&b, "results.csv"));
+    let table = String::from_utf8(read(&a, "comparison.md")).expect("utf8");
+    assert!(table.contains("| low_rrbf | rrbf |") && table.contains("| low_armax | armax |"));
+}

@@ -1,6 +1,8 @@
 //! System identification from input/output data, whatever its source (a scenario's
 //! recording or a measured CSV): ARX by least squares (QR/SVD), order selection, ARMAX and
-//! OE by prediction-error minimisation, and RLS with forgetting in a numerically safe form.
+//! OE by prediction-error minimisation, RLS with forgetting in a numerically safe form, and
+//! nonlinear NARX / NARMAX models (RBF with four centre strategies, recurrent RBF, GRNN, MLP,
+//! ANFIS, polynomial by forward-regression OLS) in [`narx`].
 
 pub mod armax;
 pub mod arx;
@@ -10,6 +12,7 @@ pub mod narx;
 pub mod oe;
 pub mod order;
 pub mod pem;
+pub mod progress;
 pub mod rls;
 pub mod rng;
 pub mod spec;

@@ -29,6 +29,44 @@ pub enum ModelKind {
     Oe,
     /// Recursive least squares with forgetting (final estimate).
     Rls,
+    /// RBF network on NARX regressors (series-parallel training).
+    Rbf,
+    /// Recurrent RBF, trained in parallel (output-error) mode.
+    Rrbf,
+    /// General regression neural network.
+    Grnn,
+    /// Multilayer perceptron.
+    Mlp,
+    /// First-order Sugeno ANFIS.
+    Anfis,
+    /// Polynomial NARX by forward-regression OLS.
+    Poly,
+}
+
+impl ModelKind {
+    /// Whether the kind is one of the linear polynomial models.
+    pub fn is_linear(self) -> bool {
+        matches!(
+            self,
+            ModelKind::Arx | ModelKind::Armax | ModelKind::Oe | ModelKind::Rls
+        )
+    }
+
+    /// The lowercase name (as in specs and JSON).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Arx => "arx",
+            ModelKind::Armax => "armax",
+            ModelKind::Oe => "oe",
+            ModelKind::Rls => "rls",
+            ModelKind::Rbf => "rbf",
+            ModelKind::Rrbf => "rrbf",
+            ModelKind::Grnn => "grnn",
+            ModelKind::Mlp => "mlp",
+            ModelKind::Anfis => "anfis",
+            ModelKind::Poly => "poly",
+        }
+    }
 }
 
 /// Affine scaling of a signal: `scaled = (raw - offset) / scale`.
@@ -180,5 +218,47 @@ impl LinearModel {
             self.orders.nk + self.b.len() - 1
         };
         self.a.len().max(input).max(self.c.len()).max(self.f.len())
+    }
+}
+
+/// Any identified model: linear polynomial or nonlinear NARX (JSON: the model itself; its
+/// `kind` tells which).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Identified {
+    /// ARX, ARMAX, OE, RLS.
+    Linear(LinearModel),
+    /// RBF, recurrent RBF, GRNN, MLP, ANFIS, polynomial.
+    Narx(crate::identify::narx::model::NarxModel),
+}
+
+impl<'de> Deserialize<'de> for Identified {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let value = serde_json::Value::deserialize(d)?;
+        let kind: ModelKind = value
+            .get("kind")
+            .cloned()
+            .ok_or_else(|| D::Error::custom("the model has no `kind`"))
+            .and_then(|k| serde_json::from_value(k).map_err(D::Error::custom))?;
+        if kind.is_linear() {
+            serde_json::from_value(value)
+                .map(Identified::Linear)
+                .map_err(D::Error::custom)
+        } else {
+            serde_json::from_value(value)
+                .map(Identified::Narx)
+                .map_err(D::Error::custom)
+        }
+    }
+}
+
+impl Identified {
+    /// The estimator.
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            Identified::Linear(m) => m.kind,
+            Identified::Narx(m) => m.kind,
+        }
     }
 }

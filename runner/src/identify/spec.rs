@@ -1,10 +1,14 @@
 //! Model specifications as users write them: `KIND:key=value,...`, e.g.
 //! `arx:na=2,nb=2,nk=1`, `armax:na=2,nb=2,nc=1,nk=1,method=pem`, `oe:nb=2,nf=2,nk=1`,
 //! `rls:na=3,nb=3,nk=1,lambda=0.95`, and a grid for order selection
-//! `arx-orders:na=1..4,nb=1..4,nk=1..2`. Any spec may add `name=...`.
+//! `arx-orders:na=1..4,nb=1..4,nk=1..2`, and the nonlinear NARX models `rbf:`, `rrbf:`,
+//! `grnn:`, `mlp:`, `anfis:`, `poly:` with the common keys `ny, nu, nk, ne, seed` and their
+//! network's own. Any spec may add `name=...`.
 
 use super::IdentifyError;
-use super::model::Orders;
+use super::model::{ModelKind, Orders};
+use super::narx::fit::{COMMON_KEYS, check_keys, network_keys};
+use super::narx::{Keys, Lags};
 use serde::{Deserialize, Serialize};
 
 /// ARMAX estimation method.
@@ -46,6 +50,17 @@ pub enum Estimator {
         lambda: f64,
         /// Initial covariance P0 = delta I.
         delta: f64,
+    },
+    /// A nonlinear NARX / NARMAX model (RBF, recurrent RBF, GRNN, MLP, ANFIS, polynomial).
+    Narx {
+        /// Which network.
+        model: ModelKind,
+        /// Lag structure.
+        lags: Lags,
+        /// Seed of every random choice in training.
+        seed: u64,
+        /// The network's own keys, as written (checked when parsed).
+        keys: Vec<(String, String)>,
     },
     /// ARX order selection over a grid.
     ArxOrders {
@@ -104,6 +119,18 @@ impl ModelSpec {
             })?;
             keys.push((k.trim().to_owned(), v.trim().to_owned()));
         }
+        let narx = match kind.as_str() {
+            "rbf" => Some(ModelKind::Rbf),
+            "rrbf" => Some(ModelKind::Rrbf),
+            "grnn" => Some(ModelKind::Grnn),
+            "mlp" => Some(ModelKind::Mlp),
+            "anfis" => Some(ModelKind::Anfis),
+            "poly" => Some(ModelKind::Poly),
+            _ => None,
+        };
+        if let Some(model) = narx {
+            return Self::parse_narx(text, &kind, model, keys);
+        }
         let allowed: &[&str] = match kind.as_str() {
             "arx" => &["na", "nb", "nk", "name"],
             "armax" => &["na", "nb", "nc", "nk", "method", "name"],
@@ -112,7 +139,7 @@ impl ModelSpec {
             "arx-orders" => &["na", "nb", "nk", "name"],
             other => {
                 return Err(IdentifyError(format!(
-                    "model `{text}`: unknown kind `{other}`; use arx, armax, oe, rls or arx-orders"
+                    "model `{text}`: unknown kind `{other}`; use arx, armax, oe, rls, arx-orders, rbf, rrbf, grnn, mlp, anfis or poly"
                 )));
             }
         };
@@ -206,6 +233,61 @@ impl ModelSpec {
         Ok(ModelSpec {
             name,
             estimator,
+            text: text.to_owned(),
+        })
+    }
+}
+
+impl ModelSpec {
+    /// Parses the keys of a NARX spec: the common ones here, the network's by its module.
+    fn parse_narx(
+        text: &str,
+        kind: &str,
+        model: ModelKind,
+        pairs: Vec<(String, String)>,
+    ) -> Result<ModelSpec, IdentifyError> {
+        let own = network_keys(model);
+        if let Some((k, _)) = pairs
+            .iter()
+            .find(|(k, _)| !COMMON_KEYS.contains(&k.as_str()) && !own.contains(&k.as_str()))
+        {
+            let all: Vec<&str> = COMMON_KEYS.iter().chain(own).copied().collect();
+            return Err(IdentifyError(format!(
+                "model `{text}`: `{k}` is not a key of {kind} (keys: {})",
+                all.join(", ")
+            )));
+        }
+        let keys = Keys {
+            spec: text.to_owned(),
+            pairs,
+        };
+        let lags = Lags {
+            ny: keys.parse("ny", 2)?,
+            nu: keys.parse("nu", 2)?,
+            nk: keys.parse("nk", 1)?,
+            ne: keys.parse("ne", 0)?,
+        };
+        if lags.ny + lags.nu == 0 {
+            return Err(IdentifyError(format!(
+                "model `{text}`: ny=0 and nu=0 leave no regressors"
+            )));
+        }
+        let seed: u64 = keys.parse("seed", 1)?;
+        check_keys(model, &keys)?;
+        let name = keys.get("name").unwrap_or(kind).to_owned();
+        let own_pairs = keys
+            .pairs
+            .into_iter()
+            .filter(|(k, _)| !COMMON_KEYS.contains(&k.as_str()))
+            .collect();
+        Ok(ModelSpec {
+            name,
+            estimator: Estimator::Narx {
+                model,
+                lags,
+                seed,
+                keys: own_pairs,
+            },
             text: text.to_owned(),
         })
     }

@@ -3,12 +3,13 @@
 //! fits, the correlation tests), and return the whole report as data (JSON-ready).
 
 use super::data::{Dataset, mean_removal, unit_range};
-use super::model::{DELAY_CONVENTION, LinearModel, ModelKind, Orders, Parameter, Scaling};
+use super::model::{DELAY_CONVENTION, Identified, ModelKind, Orders, Parameter, Scaling};
+use super::narx::{self, Keys, Lags, Progress, Quiet, Training};
 use super::spec::{Estimator, Method, ModelSpec};
 use super::{IdentifyError, armax, arx, oe, order, rls};
 use crate::validate::correlation::{CorrelationTest, correlation_tests};
 use crate::validate::metrics::{Metrics, metrics};
-use crate::validate::predict::{Mode, predict};
+use crate::validate::predict::{Mode, Predictor};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -67,10 +68,17 @@ pub struct ModelReport {
     pub kind: ModelKind,
     /// The spec it came from.
     pub spec: String,
-    /// Structure.
-    pub orders: Orders,
-    /// Parameters with standard deviations and significance.
+    /// Structure of a linear model.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub orders: Option<Orders>,
+    /// Lag structure of a NARX model.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub lags: Option<Lags>,
+    /// Parameters with standard deviations and significance (NARX: polynomial terms and RBF
+    /// output weights; the other networks' weights are only counted).
     pub parameters: Vec<Parameter>,
+    /// Number of adjustable parameters.
+    pub parameter_count: usize,
     /// One-step prediction error variance on the estimation set (scaled units).
     pub noise_variance: f64,
     /// Fits on the estimation set.
@@ -83,13 +91,22 @@ pub struct ModelReport {
     pub linear_tests_pass: bool,
     /// Whether all five pass.
     pub all_tests_pass: bool,
+    /// How many of the five tests pass.
+    pub tests_passed: usize,
     /// How the correlations were computed.
     pub correlation_estimator: String,
     /// RLS extras.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub rls: Option<RlsReport>,
+    /// How a NARX model's training went.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub training: Option<Training>,
+    /// Wall-clock training time, s (only in the comparison table: it is the one figure that
+    /// differs between runs, so it stays out of the JSON).
+    #[serde(skip)]
+    pub training_seconds: f64,
     /// The model itself (what `airmotor predict` reads).
-    pub model: LinearModel,
+    pub model: Identified,
 }
 
 /// An order-selection table.
@@ -121,20 +138,30 @@ pub struct Report {
 }
 
 /// Fits of a model on one data set (raw units).
-fn fits(model: &LinearModel, data: &Dataset) -> SetReport {
-    let osa = predict(model, data, Mode::OneStep);
-    let mpo = predict(model, data, Mode::FreeRun);
+fn fits(model: &dyn Predictor, data: &Dataset) -> SetReport {
+    let osa = model.predict(data, Mode::OneStep);
+    let mpo = model.predict(data, Mode::FreeRun);
     SetReport {
         osa: metrics(&data.y, &osa.yhat, &osa.used),
         mpo: metrics(&data.y, &mpo.yhat, &mpo.used),
     }
 }
 
-/// Runs the study.
+/// Runs the study, quietly.
 pub fn run(
     data: &Dataset,
     specs: &[ModelSpec],
     options: &StudyOptions,
+) -> Result<Report, IdentifyError> {
+    run_with(data, specs, options, &mut Quiet)
+}
+
+/// Runs the study, reporting training epochs to `progress`.
+pub fn run_with(
+    data: &Dataset,
+    specs: &[ModelSpec],
+    options: &StudyOptions,
+    progress: &mut dyn Progress,
 ) -> Result<Report, IdentifyError> {
     if data.len() < 10 {
         return Err(IdentifyError(format!(
@@ -158,6 +185,7 @@ pub fn run(
             IdentifyError(format!("model `{}` ({}): {}", spec.name, spec.text, e.0))
         };
         let mut extras = None;
+        let started = std::time::Instant::now();
         let mut model = match &spec.estimator {
             Estimator::Arx { orders } => arx::fit(&scaled, *orders).map_err(fail)?,
             Estimator::Armax { orders, method } => {
@@ -190,6 +218,38 @@ pub fn run(
                 });
                 result.model
             }
+            Estimator::Narx {
+                model,
+                lags,
+                seed,
+                keys,
+            } => {
+                // Networks always work on [-1, 1] data: the study's scaling when it
+                // normalises, else the model's own (stored in it).
+                let (si, so) = if options.normalize {
+                    (input_scaling, output_scaling)
+                } else {
+                    (unit_range(&estimation.u), unit_range(&estimation.y))
+                };
+                let keys = Keys {
+                    spec: spec.text.clone(),
+                    pairs: keys.clone(),
+                };
+                let own = estimation.scaled(si, so);
+                let m = narx::fit::fit(*model, *lags, &keys, *seed, &own, si, so, progress)
+                    .map_err(fail)?;
+                let seconds = started.elapsed().as_secs_f64();
+                models.push(report_of(
+                    spec,
+                    Identified::Narx(m),
+                    &estimation,
+                    &test,
+                    options,
+                    None,
+                    seconds,
+                ));
+                continue;
+            }
             Estimator::ArxOrders { na, nb, nk } => {
                 let rows = order::select(&scaled, na, nb, nk).map_err(fail)?;
                 order_selection.push(OrderTable {
@@ -201,36 +261,16 @@ pub fn run(
         };
         model.input_scaling = input_scaling;
         model.output_scaling = output_scaling;
-        let estimation_fit = fits(&model, &estimation);
-        let test_fit = fits(&model, &test);
-        let osa = predict(&model, &estimation, Mode::OneStep);
-        let residuals: Vec<f64> = estimation
-            .y
-            .iter()
-            .zip(&osa.yhat)
-            .map(|(y, p)| y - p)
-            .collect();
-        let report = correlation_tests(&estimation.u, &residuals, &osa.used, options.lags);
-        models.push(ModelReport {
-            name: spec.name.clone(),
-            kind: model.kind,
-            spec: spec.text.clone(),
-            orders: model.orders,
-            parameters: model.parameters(),
-            noise_variance: model.noise_variance,
-            estimation: estimation_fit,
-            test: test_fit,
-            correlation: report
-                .tests
-                .iter()
-                .map(|t| (t.name.clone(), t.clone()))
-                .collect(),
-            linear_tests_pass: report.linear_pass,
-            all_tests_pass: report.nonlinear_pass,
-            correlation_estimator: report.estimator.clone(),
-            rls: extras,
-            model,
-        });
+        let seconds = started.elapsed().as_secs_f64();
+        models.push(report_of(
+            spec,
+            Identified::Linear(model),
+            &estimation,
+            &test,
+            options,
+            extras,
+            seconds,
+        ));
     }
     Ok(Report {
         convention: DELAY_CONVENTION.to_owned(),
@@ -241,6 +281,101 @@ pub fn run(
         models,
         order_selection,
     })
+}
+
+/// Validates one model on both sets and assembles its report.
+fn report_of(
+    spec: &ModelSpec,
+    model: Identified,
+    estimation: &Dataset,
+    test: &Dataset,
+    options: &StudyOptions,
+    rls: Option<RlsReport>,
+    training_seconds: f64,
+) -> ModelReport {
+    let estimation_fit = fits(&model, estimation);
+    let test_fit = fits(&model, test);
+    let osa = model.predict(estimation, Mode::OneStep);
+    let residuals: Vec<f64> = estimation
+        .y
+        .iter()
+        .zip(&osa.yhat)
+        .map(|(y, p)| y - p)
+        .collect();
+    let report = correlation_tests(&estimation.u, &residuals, &osa.used, options.lags);
+    let (orders, lags, parameters, parameter_count, noise_variance, training) = match &model {
+        Identified::Linear(m) => (
+            Some(m.orders),
+            None,
+            m.parameters(),
+            m.parameter_count(),
+            m.noise_variance,
+            None,
+        ),
+        Identified::Narx(m) => (
+            None,
+            Some(m.lags),
+            m.network.parameters(&m.lags),
+            m.parameter_count(),
+            m.training.error,
+            Some(m.training.clone()),
+        ),
+    };
+    ModelReport {
+        name: spec.name.clone(),
+        kind: model.kind(),
+        spec: spec.text.clone(),
+        orders,
+        lags,
+        parameters,
+        parameter_count,
+        noise_variance,
+        estimation: estimation_fit,
+        test: test_fit,
+        tests_passed: report.tests.iter().filter(|t| t.pass).count(),
+        correlation: report
+            .tests
+            .iter()
+            .map(|t| (t.name.clone(), t.clone()))
+            .collect(),
+        linear_tests_pass: report.linear_pass,
+        all_tests_pass: report.nonlinear_pass,
+        correlation_estimator: report.estimator.clone(),
+        rls,
+        training,
+        training_seconds,
+        model,
+    }
+}
+
+/// All models side by side as a Markdown table: fits on both sets, free-run test MSE, tests
+/// passed, parameters and training time.
+pub fn comparison(models: &[ModelReport]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from(
+        "| model | kind | parameters | OSA est % | OSA test % | MPO est % | MPO test % | MPO test MSE | tests passed | linear / all | training s |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|\n",
+    );
+    for m in models {
+        let yes = |b: bool| if b { "pass" } else { "fail" };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.6} | {}/5 | {} / {} | {:.3} |",
+            m.name,
+            m.kind.as_str(),
+            m.parameter_count,
+            m.estimation.osa.fit_percent,
+            m.test.osa.fit_percent,
+            m.estimation.mpo.fit_percent,
+            m.test.mpo.fit_percent,
+            m.test.mpo.mse,
+            m.tests_passed,
+            yes(m.linear_tests_pass),
+            yes(m.all_tests_pass),
+            m.training_seconds
+        );
+    }
+    s
 }
 
 /// The report as a readable terminal table.
@@ -296,7 +431,7 @@ pub fn table(report: &Report) -> String {
             s,
             "{:<16} {:<6} {:>8.2}% {:>8.2}% {:>8.2}% {:>8.2}%  {}/{}          {}",
             m.name,
-            format!("{:?}", m.kind).to_lowercase(),
+            m.kind.as_str(),
             m.estimation.osa.fit_percent,
             m.test.osa.fit_percent,
             m.estimation.mpo.fit_percent,

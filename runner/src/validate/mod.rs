@@ -3,6 +3,7 @@
 //!
 //! - [`predict`](mod@predict): [`predict()`](predict::predict) in [`Mode::OneStep`] (OSA) or
 //!   [`Mode::FreeRun`] (MPO), segment by segment, in the model's scaled units, `yhat` raw;
+//! - [`narx`]: [`narx::predict`], the same two modes for NARX / NARMAX models;
 //! - [`metrics`](mod@metrics): [`metrics()`](metrics::metrics), SSE, MSE, RMSE, NRMSE, fit %
 //!   and IAE over a prediction's used samples;
 //! - [`correlation`]: [`correlation_tests()`], the five residual tests with the textbook
@@ -11,6 +12,7 @@
 
 pub mod correlation;
 pub mod metrics;
+pub mod narx;
 pub mod predict;
 
 pub use correlation::{
@@ -18,7 +20,7 @@ pub use correlation::{
     correlation_tests_segmented, residual_correlation,
 };
 pub use metrics::{Metrics, metrics};
-pub use predict::{Mode, Prediction, predict};
+pub use predict::{Mode, Prediction, Predictor, predict};
 
 /// Serde for f64 that writes non-finite values as `null` and reads `null` back as NaN (JSON has
 /// no NaN or infinity; serde_json writes them as `null` but cannot read that into an f64).

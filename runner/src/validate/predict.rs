@@ -177,6 +177,33 @@ pub fn predict(model: &LinearModel, data: &Dataset, mode: Mode) -> Prediction {
     Prediction { yhat, used }
 }
 
+/// Anything that predicts a data set in the two modes.
+pub trait Predictor {
+    /// One-step-ahead or free-run prediction of `data`.
+    fn predict(&self, data: &Dataset, mode: Mode) -> Prediction;
+}
+
+impl Predictor for LinearModel {
+    fn predict(&self, data: &Dataset, mode: Mode) -> Prediction {
+        predict(self, data, mode)
+    }
+}
+
+impl Predictor for crate::identify::narx::model::NarxModel {
+    fn predict(&self, data: &Dataset, mode: Mode) -> Prediction {
+        super::narx::predict(self, data, mode)
+    }
+}
+
+impl Predictor for crate::identify::model::Identified {
+    fn predict(&self, data: &Dataset, mode: Mode) -> Prediction {
+        match self {
+            crate::identify::model::Identified::Linear(m) => predict(m, data, mode),
+            crate::identify::model::Identified::Narx(m) => super::narx::predict(m, data, mode),
+        }
+    }
+}
+
 /// The signal in the model's units (borrowed when the scaling is the identity).
 fn scaled(raw: &[f64], s: Scaling) -> Cow<'_, [f64]> {
     if s == Scaling::IDENTITY {

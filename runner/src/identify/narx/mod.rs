@@ -11,8 +11,10 @@
 //! [`Context::rng`], seeded by the spec's `seed`, so a model is reproducible bit for bit.
 
 pub mod anfis;
+pub mod fit;
 pub mod grnn;
 pub mod mlp;
+pub mod model;
 pub mod ols;
 pub mod poly;
 pub mod rbf;
@@ -317,12 +319,16 @@ impl Keys {
             Some(v) => v
                 .split(['+', ';'])
                 .map(|p| {
-                    p.trim().parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| {
-                        IdentifyError(format!(
-                            "model `{}`: {key}={v}: `{p}` is not a positive integer",
-                            self.spec
-                        ))
-                    })
+                    p.trim()
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|&n| n > 0)
+                        .ok_or_else(|| {
+                            IdentifyError(format!(
+                                "model `{}`: {key}={v}: `{p}` is not a positive integer",
+                                self.spec
+                            ))
+                        })
                 })
                 .collect(),
         }
@@ -350,8 +356,11 @@ mod tests {
 
     #[test]
     fn design_rows_stay_inside_segments() {
-        let a = Dataset::new((0..6).map(f64::from).collect(), (10..16).map(f64::from).collect())
-            .expect("a");
+        let a = Dataset::new(
+            (0..6).map(f64::from).collect(),
+            (10..16).map(f64::from).collect(),
+        )
+        .expect("a");
         let b = Dataset::new(vec![100.0; 4], vec![200.0; 4]).expect("b");
         let data = Dataset::join(vec![a, b]);
         let lags = Lags {
@@ -362,8 +371,14 @@ mod tests {
         };
         let d = Design::build(&data, &lags, &[]).expect("design");
         assert_eq!(d.rows, vec![2, 3, 4, 5, 8, 9]);
-        assert_eq!(d.x.row(0).iter().copied().collect::<Vec<_>>(), vec![11.0, 10.0, 1.0]);
-        assert_eq!(d.x.row(4).iter().copied().collect::<Vec<_>>(), vec![200.0, 200.0, 100.0]);
+        assert_eq!(
+            d.x.row(0).iter().copied().collect::<Vec<_>>(),
+            vec![11.0, 10.0, 1.0]
+        );
+        assert_eq!(
+            d.x.row(4).iter().copied().collect::<Vec<_>>(),
+            vec![200.0, 200.0, 100.0]
+        );
         assert_eq!(lags.names(), vec!["y(t-1)", "y(t-2)", "u(t-1)"]);
     }
 
@@ -374,7 +389,15 @@ mod tests {
             pairs: vec![("hidden".into(), "10+5".into()), ("lr".into(), "x".into())],
         };
         assert_eq!(k.list("hidden", &[10]).expect("list"), vec![10, 5]);
-        assert!(k.parse::<f64>("lr", 0.1).expect_err("lr").0.contains("lr=x"));
-        assert_eq!(k.choice("act", &["tansig", "logsig"]).expect("default"), "tansig");
+        assert!(
+            k.parse::<f64>("lr", 0.1)
+                .expect_err("lr")
+                .0
+                .contains("lr=x")
+        );
+        assert_eq!(
+            k.choice("act", &["tansig", "logsig"]).expect("default"),
+            "tansig"
+        );
     }
 }

@@ -1,0 +1,75 @@
+//! Training progress on a terminal: a one-line bar (epoch, error) redrawn on stderr at most
+//! ten times a second, and nothing at all when stderr is not a terminal (CI logs, pipes).
+
+use super::narx::Progress;
+use std::io::{IsTerminal, Write};
+use std::time::{Duration, Instant};
+
+/// Draws a progress bar on stderr when it is a terminal.
+#[derive(Debug)]
+pub struct TerminalProgress {
+    enabled: bool,
+    what: String,
+    total: usize,
+    last: Option<Instant>,
+}
+
+impl TerminalProgress {
+    /// A bar that shows only when stderr is a terminal.
+    pub fn auto() -> TerminalProgress {
+        TerminalProgress {
+            enabled: std::io::stderr().is_terminal(),
+            what: String::new(),
+            total: 0,
+            last: None,
+        }
+    }
+
+    fn draw(&self, epoch: usize, error: f64) {
+        let width = 30usize;
+        let done = (epoch.min(self.total) * width)
+            .checked_div(self.total)
+            .unwrap_or(0);
+        let bar: String = (0..width)
+            .map(|i| if i < done { '#' } else { '.' })
+            .collect();
+        let mut err = std::io::stderr().lock();
+        let _ = write!(
+            err,
+            "\r{:<12} [{bar}] {epoch:>5}/{:<5} error {error:.4e}",
+            self.what, self.total
+        );
+        let _ = err.flush();
+    }
+}
+
+impl Progress for TerminalProgress {
+    fn start(&mut self, what: &str, total: usize) {
+        self.what = what.to_owned();
+        self.total = total;
+        self.last = None;
+    }
+
+    fn epoch(&mut self, epoch: usize, error: f64) {
+        if !self.enabled {
+            return;
+        }
+        let now = Instant::now();
+        if self
+            .last
+            .is_none_or(|t| now.duration_since(t) >= Duration::from_millis(100))
+        {
+            self.last = Some(now);
+            self.draw(epoch, error);
+        }
+    }
+
+    fn finish(&mut self) {
+        if self.enabled && self.last.is_some() {
+            let mut err = std::io::stderr().lock();
+            let _ = write!(err, "\r{:<80}\r", "");
+            let _ = err.flush();
+        }
+        self.last = None;
+    }
+}
