@@ -43,10 +43,26 @@ next draws, for t = 3 ..), ``y(0..3) = 0``; the NARX design ny = 3, nu = 4, nk =
   ``y[0] = y[1] = 0`` and for t = 2 .. 501, in order,
   ``y[t] = 0.6 y[t-1] - 0.2 y[t-2] + 0.8 tanh(1.5 u[t-1]) + 0.3 u[t-2] y[t-1] + 0.1 centred()``;
   500 rows (t = 2 .. 501) of ``[y(t-1), y(t-2), u(t-1), u(t-2)]``, target ``y(t)``, no scaling.
+- ``sklearn_mlp_adam/500`` (``narx_grnn_mlp.rs``'s ``mlp_adam/500``): scikit-learn's
+  ``MLPRegressor(hidden_layer_sizes=(10,), activation="tanh", solver="adam", batch_size=64,
+  learning_rate_init=1e-3, max_iter=50, alpha=0, tol=0, n_iter_no_change=1000,
+  random_state=1).fit(x, y)`` on the GRNN's 500 rows: the same network (4 inputs, 10 tanh
+  units, one linear output: 61 weights), 50 epochs of shuffled minibatches of 64 (8 steps per
+  epoch), Adam (0.9, 0.999, 1e-8), no weight decay, no early stop (asserted: 50 epochs run).
+  Its loss is half the MSE and its initial weights are Glorot's, not Nguyen-Widrow's: the same
+  work, not the same numbers.
+- ``sklearn_mlp_lbfgs/500`` (the nearest peer of ``mlp_lm/500``, which is Levenberg-Marquardt:
+  scikit-learn has no LM): the same ``MLPRegressor`` with ``solver="lbfgs", max_iter=50``, i.e.
+  scipy's L-BFGS-B for at most 50 iterations (each one or more loss-and-gradient evaluations
+  over all 500 rows; ``max_fun`` left at 15000). A quasi-Newton method on the gradient alone,
+  where LM forms and factors the 500 x 61 Jacobian every epoch: a different algorithm doing a
+  comparable job (full-batch second-order-like training for 50 iterations), so its ratio is
+  indicative only. The iterations it ran are recorded.
 
 Medians of repeated runs after one warm-up run (``time.perf_counter``). OpenBLAS runs on one
 thread (``OPENBLAS_NUM_THREADS=1`` unless set otherwise), like the Rust code. Writes JSON
-(``--json``: medians in seconds, runs, the machine and the peers' versions) and prints a table.
+(``--json``: medians in seconds, runs, the machine, its load average at the start and the end,
+and the peers' versions) and prints a table.
 Run with the project's venv: ``.venv/bin/python benches/peers_narx.py --json out.json``
 (about a minute).
 """
@@ -310,23 +326,77 @@ def bench_grnn(results: dict) -> None:
     }  # fmt: skip
 
 
+MLP_ROWS = 500
+MLP_EPOCHS = 50
+
+
+def bench_mlp(results: dict) -> None:
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+
+    x, target = grnn_data()  # narx_grnn_mlp.rs's rows, shared by its GRNN and MLP benchmarks
+    assert x.shape == (MLP_ROWS, 4)
+    common = dict(hidden_layer_sizes=(10,), activation="tanh", alpha=0.0, max_iter=MLP_EPOCHS, random_state=1)
+    solvers = {
+        "adam": dict(solver="adam", batch_size=64, learning_rate_init=1e-3, shuffle=True, tol=0.0,
+                     n_iter_no_change=1000, early_stopping=False),
+        "lbfgs": dict(solver="lbfgs"),
+    }  # fmt: skip
+    runs = 11
+    with warnings.catch_warnings():
+        # Stopping at the iteration limit is the point: no ConvergenceWarning on stderr.
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        for name, options in solvers.items():
+            last: list[MLPRegressor] = []
+
+            def fit() -> None:
+                last[:] = [MLPRegressor(**common, **options).fit(x, target)]
+
+            median = median_time(fit, runs)
+            model = last[0]
+            weights = sum(w.size for w in model.coefs_) + sum(b.size for b in model.intercepts_)
+            assert weights == 61, weights
+            if name == "adam":
+                assert model.n_iter_ == MLP_EPOCHS and len(model.loss_curve_) == MLP_EPOCHS, model.n_iter_
+            mse = float(np.mean((model.predict(x) - target) ** 2))
+            results[f"sklearn_mlp_{name}/{MLP_ROWS}"] = {
+                "median_s": median, "runs": runs, "iterations": int(model.n_iter_), "weights": weights,
+                "train_mse": mse,
+            }  # fmt: skip
+
+
+def load_average() -> list[float] | None:
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", help="write the medians here")
     args = parser.parse_args()
     results: dict[str, dict] = {}
+    load_start = load_average()
     bench_frols(results)
     bench_anfis(results)
     bench_grnn(results)
+    bench_mlp(results)
     meta = {
         "python": platform.python_version(),
         "numpy": np.__version__,
         "sysidentpy": version("sysidentpy"),
         "anfis_toolbox": version("anfis-toolbox"),
+        "scikit_learn": version("scikit-learn"),
+        "scipy": version("scipy"),
         "machine": cpu_model(),
         "os": f"{platform.system()} {platform.release()} {platform.machine()}",
         "cpus": os.cpu_count(),
         "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
+        "load_average_start": load_start,  # 1, 5 and 15 minutes
+        "load_average_end": load_average(),
     }
     for name, r in results.items():
         print(f"{name:28s} {r['median_s'] * 1e3:12.3f} ms  (median of {r['runs']})")

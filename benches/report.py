@@ -173,25 +173,35 @@ def runner_section(criterion: Path, since: float, fmpy: dict, startup: dict, bar
         f"| experiment | runner | FMPy | FMPy / runner | goal >= {GOAL_FMPY_RATIO:g}x |",
         "|---|---:|---|---:|---|",
     ]
+    # The 100x goal is about the runner's own cost: the Trivial FMU does no work of its own.
+    # On AirMotor the FMU's physics (the bare FMI loop above) bounds any ratio, and start-up
+    # has its own goal (< 5 ms, above).
+    air_bound = "- (bounded by the FMU's own physics)"
+    startup_note = "- (goal: < 5 ms, above)"
     rows = [
-        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu`, result in memory", fmpy_trivial["simulate_fmu"]),
-        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu` + `write_csv`", fmpy_trivial["simulate_fmu_write_csv"]),
-        ("Trivial, per step, decimated", decimated_step, "`FMU2Slave` loop", fmpy_trivial["fmu2slave_loop_decimated_1000"]),
-        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu`, every output", fmpy_air["simulate_fmu"]),
-        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu` + `write_csv`", fmpy_air["simulate_fmu_write_csv"]),
+        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu` + `write_csv` (the same job)",
+         fmpy_trivial["simulate_fmu_write_csv"], None),
+        ("Trivial, per step, CSV every step", csv_step, "`simulate_fmu`, result in memory (no CSV written)",
+         fmpy_trivial["simulate_fmu"], None),
+        ("Trivial, per step, decimated", decimated_step, "`FMU2Slave` loop", fmpy_trivial["fmu2slave_loop_decimated_1000"], None),
+        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu`, every output", fmpy_air["simulate_fmu"],
+         air_bound),
+        ("AirMotor PRBS, per step, CSV every step", air_step, "`simulate_fmu` + `write_csv`", fmpy_air["simulate_fmu_write_csv"],
+         air_bound),
         ("start-up in-process, Trivial", library["Trivial"], "extract, read, instantiate, initialise, free",
-         fmpy_start["open_instantiate_initialise/Trivial"]),
+         fmpy_start["open_instantiate_initialise/Trivial"], startup_note),
         ("start-up in-process, AirMotor", library["AirMotor"], "extract, read, instantiate, initialise, free",
-         fmpy_start["open_instantiate_initialise/AirMotor"]),
+         fmpy_start["open_instantiate_initialise/AirMotor"], startup_note),
         ("start-up process, one step, Trivial", cli["airmotor_simulate/Trivial"]["median_s"], "`fmpy simulate`",
-         cli["fmpy_simulate/Trivial"]["median_s"]),
+         cli["fmpy_simulate/Trivial"]["median_s"], startup_note),
         ("start-up process, one step, AirMotor", cli["airmotor_simulate/AirMotor"]["median_s"], "`fmpy simulate`",
-         cli["fmpy_simulate/AirMotor"]["median_s"]),
+         cli["fmpy_simulate/AirMotor"]["median_s"], startup_note),
     ]  # fmt: skip
-    for label, ours, how, theirs in rows:
+    for label, ours, how, theirs, note in rows:
         ratio = theirs / ours
+        verdict = note if note else goal(ratio >= GOAL_FMPY_RATIO)
         lines.append(
-            f"| {label} | {fmt_time(ours)} | {how}: {fmt_time(theirs)} | {ratio:,.1f}x | {goal(ratio >= GOAL_FMPY_RATIO)} |"
+            f"| {label} | {fmt_time(ours)} | {how}: {fmt_time(theirs)} | {ratio:,.1f}x | {verdict} |"
         )
     lines += [
         "",

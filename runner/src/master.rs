@@ -450,6 +450,9 @@ impl Plan {
             terminated_by: None,
         };
         let steps = grid.steps();
+        // Steps until the next recorded row: a countdown, not `(n + 1) % decimation`, whose
+        // division by a run-time divisor costs more than the rest of a trivial step's bookkeeping.
+        let mut until_row = self.decimation;
         for n in 0..steps {
             let t = grid.point(n);
             let h = grid.point(n + 1) - t;
@@ -488,7 +491,9 @@ impl Plan {
             let time = grid.point(n + 1);
             match ended {
                 None => {
-                    if (n + 1) % self.decimation == 0 || n + 1 == steps {
+                    until_row -= 1;
+                    if until_row == 0 || n + 1 == steps {
+                        until_row = self.decimation;
                         self.record(sink, n + 1, time, &mut row)?;
                         outcome.rows += 1;
                         outcome.end_time = time;

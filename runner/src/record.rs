@@ -68,6 +68,8 @@ const CHUNK: usize = 1 << 16;
 pub struct CsvSink {
     file: AtomicFile,
     line: Vec<u8>,
+    /// How each column (time first) is written: learned from its values.
+    formats: Vec<Format>,
     /// The recorded values, kept for the summary and for identification later.
     pub keep: Option<Vec<Vec<f64>>>,
 }
@@ -84,6 +86,7 @@ impl CsvSink {
         Ok(CsvSink {
             file,
             line: Vec::with_capacity(CHUNK + 4096),
+            formats: Vec::new(),
             keep: keep.then(Vec::new),
         })
     }
@@ -94,6 +97,7 @@ impl CsvSink {
             mut file,
             keep,
             line,
+            ..
         } = self;
         file.writer().write_all(&line)?;
         file.commit()?;
@@ -101,21 +105,13 @@ impl CsvSink {
     }
 }
 
-/// Appends the shortest text that reads back as exactly `x`.
+/// Appends the shortest text that reads back as exactly `x` (zmij: Schubfach-style shortest
+/// round trip, about twice as fast as ryu here; `1.0` is written `1`, as FMPy writes it).
 fn push_number(line: &mut Vec<u8>, x: f64) {
     if x.is_finite() {
-        // ryu writes at most 24 bytes; formatting straight into the line saves a copy per value.
-        line.reserve(24);
-        let start = line.len();
-        // SAFETY: 24 bytes are reserved past `start`, and `format64` writes at most 24 bytes of
-        // ASCII there and returns how many, so the new length covers only initialised bytes.
-        unsafe {
-            let written = ryu::raw::format64(x, line.as_mut_ptr().add(start));
-            line.set_len(start + written);
-        }
-        if line.ends_with(b".0") {
-            line.truncate(line.len() - 2);
-        }
+        let mut buffer = zmij::Buffer::new();
+        let text = buffer.format_finite(x).as_bytes();
+        line.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
     } else if x.is_nan() {
         line.extend_from_slice(b"nan");
     } else if x > 0.0 {
@@ -125,13 +121,127 @@ fn push_number(line: &mut Vec<u8>, x: f64) {
     }
 }
 
+/// Powers of ten up to the most fractional digits [`push_decimal`] writes.
+const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+
+/// Writes `x` as the decimal with at most `digits` fractional digits that reads back as
+/// exactly `x`, if there is one and it is the shortest such text; otherwise writes nothing
+/// and returns false.
+///
+/// `m = round(|x| 10^digits)` is that decimal when `m / 10^digits` (one correctly rounded
+/// division) gives `x` back. It is then also the shortest: decimals with at most `digits`
+/// fractional digits lie `10^-digits` apart, wider than the interval of reals that round to
+/// `x` while `m < 2^51`, so no shorter one reads back as `x`. The range is limited to where
+/// the shortest form has no exponent (`1e-3 <= |x| < 1e9`), so the text equals
+/// [`push_number`]'s.
+fn push_decimal(line: &mut Vec<u8>, x: f64, digits: usize) -> bool {
+    let a = x.abs();
+    if !(1e-3..1e9).contains(&a) {
+        return false;
+    }
+    let scaled = a * POW10[digits];
+    if scaled >= (1u64 << 51) as f64 {
+        return false;
+    }
+    let m = scaled.round();
+    if m / POW10[digits] != a {
+        return false;
+    }
+    let (mut m, mut digits) = (m as u64, digits);
+    while digits > 0 && m % 10 == 0 {
+        m /= 10;
+        digits -= 1;
+    }
+    if x < 0.0 {
+        line.push(b'-');
+    }
+    let mut text = [0u8; 24];
+    let mut at = text.len();
+    let mut put = |d: u8| {
+        at -= 1;
+        text[at] = d;
+    };
+    for _ in 0..digits {
+        put(b'0' + (m % 10) as u8);
+        m /= 10;
+    }
+    if digits > 0 {
+        put(b'.');
+    }
+    loop {
+        put(b'0' + (m % 10) as u8);
+        m /= 10;
+        if m == 0 {
+            break;
+        }
+    }
+    line.extend_from_slice(&text[at..]);
+    true
+}
+
+/// How a column's values are written, learned as they come.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Format {
+    /// Not known yet: the next value searches for a short decimal form; the count is of the
+    /// values that had none.
+    Search(u8),
+    /// The last value was a decimal with this many fractional digits: try that first.
+    Decimal(usize, u8),
+    /// The values are not short decimals: always the general algorithm.
+    General,
+}
+
+/// Values without a short decimal form before a column is written the general way only.
+const GIVE_UP: u8 = 16;
+
+impl Format {
+    /// Writes `x` and learns from it: a time grid `start + n h` with a decimal step, counts and
+    /// levels are short decimals, which integer arithmetic writes faster than the general
+    /// shortest-round-trip algorithm (with the same text).
+    fn push(&mut self, line: &mut Vec<u8>, x: f64) {
+        match *self {
+            Format::Decimal(k, misses) => {
+                if push_decimal(line, x, k) {
+                    *self = Format::Decimal(k, 0);
+                    return;
+                }
+                *self = if misses + 1 >= GIVE_UP {
+                    Format::General
+                } else {
+                    Format::Decimal(k, misses + 1)
+                };
+                if let Some(k) = (0..POW10.len()).find(|&k| push_decimal(line, x, k)) {
+                    *self = Format::Decimal(k, 0);
+                    return;
+                }
+            }
+            Format::Search(misses) => {
+                if let Some(k) = (0..POW10.len()).find(|&k| push_decimal(line, x, k)) {
+                    *self = Format::Decimal(k, 0);
+                    return;
+                }
+                *self = if misses + 1 >= GIVE_UP {
+                    Format::General
+                } else {
+                    Format::Search(misses + 1)
+                };
+            }
+            Format::General => {}
+        }
+        push_number(line, x);
+    }
+}
+
 impl Sink for CsvSink {
     fn row(&mut self, time: f64, values: &[f64]) -> std::io::Result<()> {
         // Rows gather in `line` and go to the file in chunks of about 64 KiB.
-        push_number(&mut self.line, time);
-        for &v in values {
+        if self.formats.len() != values.len() + 1 {
+            self.formats = vec![Format::Search(0); values.len() + 1];
+        }
+        self.formats[0].push(&mut self.line, time);
+        for (format, &v) in self.formats[1..].iter_mut().zip(values) {
             self.line.push(b',');
-            push_number(&mut self.line, v);
+            format.push(&mut self.line, v);
         }
         self.line.push(b'\n');
         if self.line.len() >= CHUNK {
@@ -153,9 +263,58 @@ mod tests {
     use super::*;
 
     #[test]
+    fn short_decimals_are_written_as_the_general_algorithm_writes_them() {
+        let general = |x: f64| {
+            let mut line = Vec::new();
+            push_number(&mut line, x);
+            line
+        };
+        let mut checked = 0;
+        for h in [1e-3, 0.01, 0.1, 0.5, 1e-4, 2.5e-5, 0.2, 1.0, 1e-9] {
+            for start in [0.0, 5.0, -1.0, 0.3] {
+                let mut digits = None;
+                for n in (0..20_000u64).chain((1..60).map(|e| 1u64 << (e / 2)).map(|n| n * 7)) {
+                    let t = start + n as f64 * h;
+                    for k in digits.into_iter().chain(0..POW10.len()) {
+                        let mut line = Vec::new();
+                        if push_decimal(&mut line, t, k) {
+                            assert_eq!(
+                                String::from_utf8_lossy(&line),
+                                String::from_utf8_lossy(&general(t)),
+                                "t = {t:e}, digits {k}"
+                            );
+                            digits = Some(k);
+                            checked += 1;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 300_000, "the fast path ran {checked} times");
+        let mut line = Vec::new();
+        assert!(
+            !push_decimal(&mut line, 0.1 + 0.2, 9),
+            "0.30000000000000004"
+        );
+        assert!(!push_decimal(&mut line, 1e-7, 9) && !push_decimal(&mut line, 2e9, 0));
+        assert!(line.is_empty());
+    }
+
+    #[test]
     fn numbers_read_back_exactly_and_files_appear_only_when_committed() {
         let mut line = Vec::new();
-        for x in [0.1, 1.0, -2.5e-300, 123456789.125, 1e21] {
+        for x in [
+            0.1,
+            1.0,
+            -2.5e-300,
+            123456789.125,
+            1e21,
+            5e-324,
+            f64::MAX,
+            -0.0,
+            0.3,
+        ] {
             line.clear();
             push_number(&mut line, x);
             let text = String::from_utf8(line.clone()).expect("utf8");

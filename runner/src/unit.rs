@@ -195,7 +195,10 @@ impl FmuUnit {
     /// The index of a port list's groups in the cache (the master asks for the same lists
     /// every step, so this is a short search after the first call).
     fn groups(&mut self, ports: &[usize]) -> usize {
-        if let Some(i) = self.cache.iter().position(|(k, _)| k == ports) {
+        // An element loop, not `==`: the lists are a few ports long, and a call to memcmp per
+        // list per step costs more than the comparison itself.
+        let same = |k: &[usize]| k.len() == ports.len() && k.iter().zip(ports).all(|(a, b)| a == b);
+        if let Some(i) = self.cache.iter().position(|(k, _)| same(k)) {
             return i;
         }
         let mut g = Groups::default();

@@ -330,6 +330,30 @@ mod tests {
                 .0
                 .contains("(0, 1]")
         );
+        let s =
+            ModelSpec::parse("rbf:ny=1,centres=kmeans,units=3,seed=7,name=low_rbf").expect("rbf");
+        assert_eq!(s.name, "low_rbf");
+        assert!(matches!(
+            &s.estimator,
+            Estimator::Narx {
+                model: ModelKind::Rbf,
+                seed: 7,
+                ..
+            }
+        ));
+        let Estimator::Narx { lags, keys, .. } = &s.estimator else {
+            unreachable!("checked above")
+        };
+        assert_eq!((lags.ny, lags.nu, lags.nk, lags.ne), (1, 2, 1, 0));
+        assert_eq!(keys.len(), 2, "only the network's own keys: {keys:?}");
+        let e = ModelSpec::parse("mlp:hiden=10").expect_err("typo").0;
+        assert!(
+            e.contains("`hiden` is not a key of mlp") && e.contains("hidden"),
+            "{e}"
+        );
+        let e = ModelSpec::parse("rbf:centres=best").expect_err("value").0;
+        assert!(e.contains("centres=best"), "{e}");
+        assert!(ModelSpec::parse("grnn:ny=0,nu=0").is_err());
         assert!(
             ModelSpec::parse("arx:na=x")
                 .expect_err("number")

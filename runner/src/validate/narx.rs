@@ -56,3 +56,77 @@ pub fn predict(model: &NarxModel, data: &Dataset, mode: Mode) -> Prediction {
     }
     Prediction { yhat, used }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::model::{Identified, ModelKind, Scaling};
+    use crate::identify::narx::model::{NARX_CONVENTION, Network};
+    use crate::identify::narx::poly::{Polynomial, Term};
+    use crate::identify::narx::{Lags, Training};
+
+    /// `y(t) = 0.5 y(t-1) + u(t-1)` as a polynomial NARX, raw units = scaled units.
+    fn model(weights: [f64; 2]) -> NarxModel {
+        NarxModel {
+            kind: ModelKind::Poly,
+            lags: Lags {
+                ny: 1,
+                nu: 1,
+                nk: 1,
+                ne: 0,
+            },
+            network: Network::Poly(Polynomial {
+                terms: vec![Term { powers: vec![1, 0] }, Term { powers: vec![0, 1] }],
+                weights: weights.to_vec(),
+                err: vec![0.5, 0.5],
+            }),
+            input_scaling: Scaling::IDENTITY,
+            output_scaling: Scaling::IDENTITY,
+            training: Training::direct(0.0),
+            output_range: [-10.0, 10.0],
+            convention: NARX_CONVENTION.to_owned(),
+        }
+    }
+
+    #[test]
+    fn one_step_reads_measurements_and_free_run_its_own_outputs() {
+        let u = [1.0, 0.0, 1.0, 1.0, 0.0, 0.0];
+        let y = [3.0, 2.0, 7.0, 1.0, 5.0, 4.0];
+        let data = Dataset::join(vec![
+            Dataset::new(u[..3].to_vec(), y[..3].to_vec()).expect("a"),
+            Dataset::new(u[3..].to_vec(), y[3..].to_vec()).expect("b"),
+        ]);
+        let m = model([0.5, 1.0]);
+        let osa = predict(&m, &data, Mode::OneStep);
+        // First sample of each segment unpredicted, then 0.5 y(t-1) + u(t-1).
+        assert_eq!(osa.used, [false, true, true, false, true, true]);
+        assert_eq!(osa.yhat, [3.0, 2.5, 1.0, 1.0, 1.5, 2.5]);
+        let mpo = predict(&m, &data, Mode::FreeRun);
+        assert_eq!(mpo.yhat, [3.0, 2.5, 1.25, 1.0, 1.5, 0.75]);
+        // Scaling: the model works in scaled units and answers in raw ones.
+        let mut scaled = m.clone();
+        scaled.output_scaling = Scaling {
+            offset: 10.0,
+            scale: 2.0,
+        };
+        let raw = Dataset::new(vec![1.0, 0.0], vec![16.0, 0.0]).expect("raw");
+        // scaled y(0) = 3, so yhat(1) = 0.5 * 3 + 1 = 2.5 scaled = 15 raw.
+        assert_eq!(predict(&scaled, &raw, Mode::OneStep).yhat[1], 15.0);
+    }
+
+    #[test]
+    fn free_run_saturates_instead_of_running_away() {
+        let m = model([3.0, 0.0]);
+        let data = Dataset::new(vec![0.0; 40], vec![1.0; 40]).expect("data");
+        let mpo = predict(&m, &data, Mode::FreeRun);
+        let (lo, hi) = m.feedback_limits();
+        assert_eq!((lo, hi), (-20.0, 20.0));
+        assert!(mpo.yhat.iter().all(|v| v.is_finite() && *v <= hi));
+        assert_eq!(mpo.yhat[39], hi);
+        // The saved form reads back as the same model, whichever kind it is.
+        let text = serde_json::to_string(&Identified::Narx(m.clone())).expect("json");
+        let back: Identified = serde_json::from_str(&text).expect("read");
+        assert_eq!(back, Identified::Narx(m));
+        assert!(serde_json::from_str::<Identified>("{\"kind\": \"svm\"}").is_err());
+    }
+}

@@ -146,3 +146,72 @@ pub fn fit(
     out.output_scaling = output_scaling;
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::narx::Quiet;
+    use crate::identify::rng::Rng;
+
+    /// `y(t) = 0.6 y(t-1) + tanh(u(t-1)) + e(t) + 0.8 e(t-1)`: NARMAX noise.
+    fn narmax(n: usize) -> Dataset {
+        let mut rng = Rng::new(5);
+        let u: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+        let e: Vec<f64> = (0..n).map(|_| 0.2 * rng.normal()).collect();
+        let mut y = vec![0.0; n];
+        for t in 1..n {
+            y[t] = 0.6 * y[t - 1] + u[t - 1].tanh() + e[t] + 0.8 * e[t - 1];
+        }
+        Dataset::new(u, y).expect("data")
+    }
+
+    #[test]
+    fn narmax_terms_lower_the_one_step_error() {
+        let data = narmax(1500);
+        let keys = |spec: &str| Keys {
+            spec: spec.into(),
+            pairs: vec![("degree".into(), "3".into()), ("terms".into(), "12".into())],
+        };
+        let lags = |ne| Lags {
+            ny: 1,
+            nu: 1,
+            nk: 1,
+            ne,
+        };
+        let train = |ne| {
+            fit(
+                ModelKind::Poly,
+                lags(ne),
+                &keys("poly:degree=3,terms=12"),
+                1,
+                &data,
+                Scaling::IDENTITY,
+                Scaling::IDENTITY,
+                &mut Quiet,
+            )
+            .expect("fit")
+        };
+        let osa_mse = |m: &NarxModel| {
+            let p = crate::validate::narx::predict(m, &data, Mode::OneStep);
+            crate::validate::metrics::metrics(&data.y, &p.yhat, &p.used).mse
+        };
+        let (narx, narmax) = (train(0), train(1));
+        assert_eq!(narmax.lags.ne, 1);
+        // The innovations have variance 0.04; without e(t-1) the one-step error is much larger.
+        let (a, b) = (osa_mse(&narx), osa_mse(&narmax));
+        assert!(b < 0.05 && a > 1.3 * b, "NARX {a}, NARMAX {b}");
+        assert!(
+            fit(
+                ModelKind::Rrbf,
+                lags(1),
+                &keys("rrbf"),
+                1,
+                &data,
+                Scaling::IDENTITY,
+                Scaling::IDENTITY,
+                &mut Quiet
+            )
+            .is_err()
+        );
+    }
+}
