@@ -310,7 +310,7 @@ def main() -> None:
     lines += [
         "",
         "Reproduce: `bash benches/run.sh` (needs `.venv` from `scripts/test.sh`, and hyperfine for",
-        "the process start-up figures if installed; about 3 minutes).",
+        "the process start-up figures if installed; about 4 minutes on 2 cores).",
         "",
     ]
     args.out.write_text("\n".join(lines))

@@ -180,6 +180,27 @@ pub enum StimulusSpec {
         #[serde(default)]
         start: Option<f64>,
     },
+    /// `kind = "noise"`: white Gaussian noise, a new value every `clock` samples, for
+    /// disturbances (a fluctuating load torque or supply pressure).
+    ///
+    /// Value `k` is `mean + sigma * z_k`, `z_k` standard normal by Box-Muller from outputs
+    /// `2k` and `2k + 1` of a SplitMix64 generator seeded with `seed`: it depends only on the
+    /// seed and `k`, reproducible bit for bit.
+    Noise {
+        /// Standard deviation (>= 0).
+        sigma: f64,
+        /// Optional (default 0): the mean (also the output before `start`).
+        #[serde(default)]
+        mean: f64,
+        /// Generator seed.
+        seed: u64,
+        /// Optional (default 1): samples (communication steps) each value is held, >= 1.
+        #[serde(default = "one")]
+        clock: u64,
+        /// Optional: time the noise starts, s; before it the output is `mean`.
+        #[serde(default)]
+        start: Option<f64>,
+    },
     /// `kind = "table"`: values from a CSV file (header row; first column time in s).
     ///
     /// Linear interpolation between rows or sample-and-hold; the first row's value before the
@@ -247,6 +268,7 @@ impl StimulusSpec {
             Self::Chirp { .. } => "chirp",
             Self::Prbs { .. } => "prbs",
             Self::Aprbs { .. } => "aprbs",
+            Self::Noise { .. } => "noise",
             Self::Table { .. } => "table",
         }
     }
@@ -305,6 +327,13 @@ enum Inner {
         clock: u64,
         hold: Option<u64>,
         seed: u64,
+        start: Option<f64>,
+    },
+    Noise {
+        sigma: f64,
+        mean: f64,
+        seed: u64,
+        clock: u64,
         start: Option<f64>,
     },
 }
@@ -402,6 +431,16 @@ impl Signal {
                     };
                     min + (max - min) * unit_interval(splitmix64_nth(*seed, segment))
                 }
+            },
+            Inner::Noise {
+                sigma,
+                mean,
+                seed,
+                clock,
+                start,
+            } => match self.sample_index(n, t, *start) {
+                None => *mean,
+                Some(m) => mean + sigma * standard_normal(*seed, m / clock),
             },
         }
     }
@@ -693,6 +732,35 @@ pub fn compile(spec: &StimulusSpec, base_dir: &Path, step: f64) -> Result<Signal
                     clock,
                     hold: *hold,
                     seed: *seed,
+                    start,
+                },
+                text,
+            )
+        }
+        StimulusSpec::Noise {
+            sigma,
+            mean,
+            seed,
+            clock,
+            start,
+        } => {
+            let sigma = finite(kind, "sigma", *sigma)?;
+            if sigma < 0.0 {
+                return Err(err(kind, "sigma", format!("must be >= 0, got {sigma}")));
+            }
+            let mean = finite(kind, "mean", *mean)?;
+            let clock = check_clock(kind, *clock)?;
+            let start = start.map(|s| finite(kind, "start", s)).transpose()?;
+            let text = format!(
+                "white noise, mean {mean}, sigma {sigma}, seed {seed}, clock {clock} samples{}",
+                start.map_or(String::new(), |s| format!(", from {s} s"))
+            );
+            (
+                Inner::Noise {
+                    sigma,
+                    mean,
+                    seed: *seed,
+                    clock,
                     start,
                 },
                 text,
@@ -1196,6 +1264,19 @@ fn splitmix64_nth(seed: u64, i: u64) -> u64 {
 /// Maps 64 random bits to [0, 1) with 53-bit resolution.
 fn unit_interval(x: u64) -> f64 {
     (x >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// The `k`-th standard normal of the seed: Box-Muller on SplitMix64 outputs `2k`, `2k + 1`.
+fn standard_normal(seed: u64, k: u64) -> f64 {
+    // (0, 1]: the logarithm stays finite.
+    let u1 = 1.0 - unit_interval(splitmix64_nth(seed, 2 * k));
+    let u2 = unit_interval(splitmix64_nth(seed, 2 * k + 1));
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// Serde default of one.
+fn one() -> u64 {
+    1
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1870,6 +1951,37 @@ mod tests {
             let aprbs_changes = values[n as usize] != values[n as usize - 1];
             assert_eq!(prbs_changes, aprbs_changes, "n = {n}");
         }
+    }
+
+    #[test]
+    fn noise_is_white_gaussian_held_per_clock_and_reproducible() {
+        let s = signal("kind = 'noise'\nsigma = 0.5\nmean = 2\nseed = 9");
+        let n = 40_000u64;
+        let v: Vec<f64> = (0..n).map(|k| at(&s, k)).collect();
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        assert!(
+            (mean - 2.0).abs() < 0.01 && (var.sqrt() - 0.5).abs() < 0.01,
+            "{mean} {var}"
+        );
+        // White: the lag-1 correlation is within the 99.9 % band of zero.
+        let r1 = v
+            .windows(2)
+            .map(|w| (w[0] - mean) * (w[1] - mean))
+            .sum::<f64>()
+            / (n as f64 * var);
+        assert!(r1.abs() < 3.3 / (n as f64).sqrt(), "lag-1 correlation {r1}");
+        // Random access: the same value whatever the order it is asked for.
+        let again = signal("kind = 'noise'\nsigma = 0.5\nmean = 2\nseed = 9");
+        assert!((0..n).rev().all(|k| at(&again, k) == v[k as usize]));
+        let held = signal("kind = 'noise'\nsigma = 1\nseed = 9\nclock = 3\nstart = 1.0");
+        assert_eq!(at(&held, 0), 0.0, "the mean before the start");
+        let first = at(&held, 100);
+        assert_eq!(at(&held, 101), first);
+        assert_eq!(at(&held, 102), first);
+        assert_ne!(at(&held, 103), first);
+        let e = compile_err("kind = 'noise'\nsigma = -1\nseed = 1");
+        assert!(e.to_string().contains("sigma"), "{e}");
     }
 
     #[test]
