@@ -25,7 +25,8 @@ impl TerminalProgress {
         }
     }
 
-    fn draw(&self, epoch: usize, error: f64) {
+    /// The bar for `epoch` of `total`: `what [####......] epoch/total error e`.
+    fn line(&self, epoch: usize, error: f64) -> String {
         let width = 30usize;
         let done = (epoch.min(self.total) * width)
             .checked_div(self.total)
@@ -33,12 +34,15 @@ impl TerminalProgress {
         let bar: String = (0..width)
             .map(|i| if i < done { '#' } else { '.' })
             .collect();
-        let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r{:<12} [{bar}] {epoch:>5}/{:<5} error {error:.4e}",
+        format!(
+            "{:<12} [{bar}] {epoch:>5}/{:<5} error {error:.4e}",
             self.what, self.total
-        );
+        )
+    }
+
+    fn draw(&self, epoch: usize, error: f64) {
+        let mut err = std::io::stderr().lock();
+        let _ = write!(err, "\r{}", self.line(epoch, error));
         let _ = err.flush();
     }
 }
@@ -71,5 +75,30 @@ impl Progress for TerminalProgress {
             let _ = err.flush();
         }
         self.last = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bar_fills_with_the_epochs_and_stays_quiet_off_a_terminal() {
+        let mut p = TerminalProgress::auto();
+        p.start("mlp", 200);
+        assert_eq!(
+            p.line(100, 0.0125),
+            "mlp          [###############...............]   100/200   error 1.2500e-2"
+        );
+        assert!(
+            p.line(500, 1.0)
+                .contains("[##############################]")
+        );
+        // Test runs capture stderr: not a terminal, so nothing is drawn or remembered.
+        if !std::io::stderr().is_terminal() {
+            p.epoch(1, 1.0);
+            assert!(p.last.is_none());
+        }
+        p.finish();
     }
 }

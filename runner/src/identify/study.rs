@@ -409,7 +409,7 @@ pub fn table(report: &Report) -> String {
     }
     let _ = writeln!(
         s,
-        "\n{:<16} {:<6} {:>9} {:>9} {:>9} {:>9}  tests(linear/all)  parameters +- sigma (* significant)",
+        "\n{:<16} {:<6} {:>9} {:>9} {:>9} {:>9}  tests passed (linear/all)  parameters +- sigma (* significant)",
         "model", "kind", "OSA est", "OSA test", "MPO est", "MPO test"
     );
     for m in &report.models {
@@ -429,13 +429,14 @@ pub fn table(report: &Report) -> String {
         let yes = |b: bool| if b { "pass" } else { "FAIL" };
         let _ = writeln!(
             s,
-            "{:<16} {:<6} {:>8.2}% {:>8.2}% {:>8.2}% {:>8.2}%  {}/{}          {}",
+            "{:<16} {:<6} {:>8.2}% {:>8.2}% {:>8.2}% {:>8.2}%  {}/5 ({}/{})         {}",
             m.name,
             m.kind.as_str(),
             m.estimation.osa.fit_percent,
             m.test.osa.fit_percent,
             m.estimation.mpo.fit_percent,
             m.test.mpo.fit_percent,
+            m.tests_passed,
             yes(m.linear_tests_pass),
             yes(m.all_tests_pass),
             params.join(" ")
