@@ -19,35 +19,22 @@ use airmotor_runner::identify::arx;
 use airmotor_runner::identify::data::Dataset;
 use airmotor_runner::identify::model::Orders;
 use airmotor_runner::identify::rls::{self, RlsOptions, TextbookRls, UdRls};
+use airmotor_runner::identify::rng::Rng;
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// Updates per measured RLS iteration.
 const BATCH: usize = 1000;
 
-/// A small deterministic generator (splitmix64).
-struct Rng(u64);
-
-impl Rng {
-    /// Next 64 random bits.
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform on [-0.5, 0.5).
-    fn centred(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    }
+/// Uniform on [-0.5, 0.5) from the benchmark's generator.
+fn centred(rng: &mut Rng) -> f64 {
+    rng.unit() - 0.5
 }
 
 /// `n` samples of `y(t) = 1.5 y(t-1) - 0.7 y(t-2) + u(t-1) + 0.5 u(t-2) + e(t)` driven by a
 /// PRBS in {-1, 1} holding each level for 1..=4 samples, `e` uniform with std ~0.03.
 fn data(n: usize, seed: u64) -> Dataset {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::from_state(seed);
     let mut u = Vec::with_capacity(n);
     let mut level = 1.0;
     while u.len() < n {
@@ -59,7 +46,8 @@ fn data(n: usize, seed: u64) -> Dataset {
     }
     let mut y = vec![0.0; n];
     for t in 2..n {
-        y[t] = 1.5 * y[t - 1] - 0.7 * y[t - 2] + u[t - 1] + 0.5 * u[t - 2] + 0.1 * rng.centred();
+        y[t] =
+            1.5 * y[t - 1] - 0.7 * y[t - 2] + u[t - 1] + 0.5 * u[t - 2] + 0.1 * centred(&mut rng);
     }
     Dataset::new(u, y).expect("finite data")
 }

@@ -19,6 +19,7 @@
 
 use airmotor_runner::identify::narx::anfis::{self, AnfisOptions, Hybrid, PartitionChoice};
 use airmotor_runner::identify::narx::{Context, Design, Quiet};
+use airmotor_runner::identify::rng::Rng;
 use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::{DMatrix, DVector};
 use std::hint::black_box;
@@ -26,32 +27,18 @@ use std::hint::black_box;
 /// Rows of the benchmark problem.
 const N: usize = 500;
 
-/// A small deterministic generator (splitmix64).
-struct Rng(u64);
-
-impl Rng {
-    /// Next 64 random bits.
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform on [-1, 1).
-    fn symmetric(&mut self) -> f64 {
-        2.0 * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-    }
+/// Uniform on [-1, 1) from the benchmark's generator.
+fn symmetric(rng: &mut Rng) -> f64 {
+    2.0 * rng.unit() - 1.0
 }
 
 /// `n` rows of `y = sin(pi x1) x2` with `x1, x2` uniform on [-1, 1) (see the top comment).
 fn data(n: usize) -> Design {
-    let mut rng = Rng(1);
+    let mut rng = Rng::from_state(1);
     let mut flat = Vec::with_capacity(2 * n);
     for _ in 0..n {
-        flat.push(rng.symmetric());
-        flat.push(rng.symmetric());
+        flat.push(symmetric(&mut rng));
+        flat.push(symmetric(&mut rng));
     }
     let x = DMatrix::from_row_slice(n, 2, &flat);
     let y = DVector::from_fn(n, |r, _| {

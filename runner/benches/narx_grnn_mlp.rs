@@ -28,39 +28,26 @@ use airmotor_runner::identify::data::Dataset;
 use airmotor_runner::identify::narx::grnn::{self, GrnnOptions};
 use airmotor_runner::identify::narx::mlp::{self, MlpOptions, Train};
 use airmotor_runner::identify::narx::{Context, Design, Lags, Quiet, Stop};
+use airmotor_runner::identify::rng::Rng;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// Rows of every benchmark.
 const ROWS: usize = 500;
 
-/// A small deterministic generator (splitmix64).
-struct Rng(u64);
-
-impl Rng {
-    /// Next 64 random bits.
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform on [-0.5, 0.5).
-    fn centred(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    }
+/// Uniform on [-0.5, 0.5) from the benchmark's generator.
+fn centred(rng: &mut Rng) -> f64 {
+    rng.unit() - 0.5
 }
 
 /// The 500-row design of the simulated nonlinear NARX system (see the top comment).
 fn design() -> Design {
     let n = ROWS + 2;
-    let mut rng = Rng(1);
+    let mut rng = Rng::from_state(1);
     let mut u = Vec::with_capacity(n);
     while u.len() < n {
         let len = 1 + (rng.next_u64() % 4) as usize;
-        let level = 2.0 * rng.centred();
+        let level = 2.0 * centred(&mut rng);
         u.extend(std::iter::repeat_n(level, len.min(n - u.len())));
     }
     let mut y = vec![0.0; n];
@@ -68,7 +55,7 @@ fn design() -> Design {
         y[t] = 0.6 * y[t - 1] - 0.2 * y[t - 2]
             + 0.8 * (1.5 * u[t - 1]).tanh()
             + 0.3 * u[t - 2] * y[t - 1]
-            + 0.1 * rng.centred();
+            + 0.1 * centred(&mut rng);
     }
     let data = Dataset::new(u, y).expect("finite data");
     let lags = Lags {

@@ -28,40 +28,27 @@ use airmotor_runner::identify::data::Dataset;
 use airmotor_runner::identify::narx::ols::{self, OlsStop};
 use airmotor_runner::identify::narx::rbf::{self, RbfOptions};
 use airmotor_runner::identify::narx::{Context, Design, Keys, Lags, Quiet};
+use airmotor_runner::identify::rng::Rng;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::DMatrix;
 use std::hint::black_box;
 
-/// A small deterministic generator (splitmix64).
-struct Rng(u64);
-
-impl Rng {
-    /// Next 64 random bits.
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform on [-0.5, 0.5).
-    fn centred(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    }
+/// Uniform on [-0.5, 0.5) from the benchmark's generator.
+fn centred(rng: &mut Rng) -> f64 {
+    rng.unit() - 0.5
 }
 
 /// The NARX design (`ny = 3, nu = 4, nk = 1`) of `n` rows of the bilinear system above.
 fn design(n: usize) -> Design {
-    let mut rng = Rng(1);
+    let mut rng = Rng::from_state(1);
     let len = n + 4;
-    let u: Vec<f64> = (0..len).map(|_| 2.0 * rng.centred()).collect();
+    let u: Vec<f64> = (0..len).map(|_| 2.0 * centred(&mut rng)).collect();
     let mut y = vec![0.0; len];
     for t in 3..len {
         y[t] = 0.6 * y[t - 1] - 0.2 * y[t - 2] + 0.5 * u[t - 1] + 0.3 * u[t - 2]
             - 0.2 * y[t - 1] * u[t - 1]
             + 0.1 * u[t - 1] * u[t - 1]
-            + 0.07 * rng.centred();
+            + 0.07 * centred(&mut rng);
     }
     let data = Dataset::new(u, y).expect("finite data");
     let lags = Lags {

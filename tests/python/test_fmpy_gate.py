@@ -31,13 +31,13 @@ Rust tests and benchmarks that use them (``cargo test --workspace --all-targets`
 
 from __future__ import annotations
 
-import os
 import subprocess
 from pathlib import Path
 
 import fmpy
 import numpy as np
 import pytest
+from airmotor_bin import runner_binary, target_dir
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
@@ -55,12 +55,6 @@ ATOL = 1e-9
 # fmi2Status / fmi3Status: OK 0, Warning 1, Discard 2, Error 3, Fatal 4.
 STATUS_ERROR = 3
 SEED = 20240611
-
-
-def target_dir() -> Path:
-    """Cargo's target directory (CARGO_TARGET_DIR is relative to the repo root, where cargo runs)."""
-    target = os.environ.get("CARGO_TARGET_DIR")
-    return ROOT / target if target else ROOT / "target"
 
 
 def fmu_path(version: str, model: str) -> Path:
@@ -110,24 +104,6 @@ def c_fmu_path(name: str) -> Path:
 
 def any_fmu_path(name: str, version: str) -> Path:
     return c_fmu_path(name) if name in C_FMUS else fmu_path(version, name)
-
-
-def runner_binary() -> Path:
-    """`airmotor`: $AIRMOTOR_BIN if set, else the newest of the debug and release builds."""
-    explicit = os.environ.get("AIRMOTOR_BIN")
-    if explicit:
-        path = Path(explicit)
-        if not path.is_file():
-            pytest.fail(f"AIRMOTOR_BIN={explicit} is not a file")
-        return path
-    built = [target_dir() / profile / "airmotor" for profile in ("debug", "release")]
-    built = [p for p in built if p.is_file()]
-    if not built:
-        pytest.fail(
-            f"no {target_dir()}/{{debug,release}}/airmotor: build it with"
-            " `cargo build -p airmotor-runner` or set AIRMOTOR_BIN"
-        )
-    return max(built, key=lambda p: p.stat().st_mtime)
 
 
 def default_experiment(md) -> tuple[float, float, float]:

@@ -30,13 +30,13 @@ Its one-step-ahead fit looks respectable, its free-run fit and likelihood are fa
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
+from airmotor_bin import runner_binary
 from statsmodels.tsa.statespace.sarimax import SARIMAX
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,21 +51,6 @@ NAMES = ("a1", "a2", "b1", "b2", "c1")
 ATOL = 2e-3
 SIGMA_FRACTION = 0.2
 STD_RTOL = 0.15
-
-
-def runner_binary() -> Path:
-    """`airmotor`: $AIRMOTOR_BIN if set, else target/debug/airmotor; missing fails, never skips."""
-    explicit = os.environ.get("AIRMOTOR_BIN")
-    if explicit:
-        path = Path(explicit)
-        if not path.is_file():
-            pytest.fail(f"AIRMOTOR_BIN={explicit} is not a file")
-        return path
-    target = os.environ.get("CARGO_TARGET_DIR")
-    path = (ROOT / target if target else ROOT / "target") / "debug" / "airmotor"
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: build it with `cargo build -p airmotor-runner` or set AIRMOTOR_BIN")
-    return path
 
 
 def simulate_armax(u: np.ndarray, e: np.ndarray) -> np.ndarray:

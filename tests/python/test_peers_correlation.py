@@ -31,13 +31,13 @@ Until the runner has the ``identify`` command the test is skipped (not failed), 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 from statistics import NormalDist
 
 import numpy as np
 import pytest
+from airmotor_bin import runner_binary, target_dir
 
 ROOT = Path(__file__).resolve().parents[2]
 NAMES = ("phi_ee", "phi_ue", "phi_u2e", "phi_u2e2", "phi_eeu")
@@ -46,29 +46,6 @@ N = 4000
 SEED = 20240611
 # |rust - numpy| <= TOL for every correlation value.
 TOL = 1e-12
-
-
-def target_dir() -> Path:
-    target = os.environ.get("CARGO_TARGET_DIR")
-    return ROOT / target if target else ROOT / "target"
-
-
-def runner_binary() -> Path:
-    """`airmotor`: $AIRMOTOR_BIN if set, else the newest of the debug and release builds."""
-    explicit = os.environ.get("AIRMOTOR_BIN")
-    if explicit:
-        path = Path(explicit)
-        if not path.is_file():
-            pytest.fail(f"AIRMOTOR_BIN={explicit} is not a file")
-        return path
-    built = [target_dir() / profile / "airmotor" for profile in ("debug", "release")]
-    built = [p for p in built if p.is_file()]
-    if not built:
-        pytest.fail(
-            f"no {target_dir()}/{{debug,release}}/airmotor: build it with"
-            " `cargo build -p airmotor-runner` or set AIRMOTOR_BIN"
-        )
-    return max(built, key=lambda p: p.stat().st_mtime)
 
 
 # --- the estimator, in numpy ------------------------------------------------------------------

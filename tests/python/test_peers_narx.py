@@ -58,12 +58,12 @@ back from then on.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+from airmotor_bin import runner_binary
 
 ROOT = Path(__file__).resolve().parents[2]
 SEED = 20261214
@@ -86,21 +86,6 @@ ANFIS_SPEC = "anfis:ny=1,nu=1,nk=1,mfs=3,partition=grid,name=anfis"
 RTOL = 1e-9
 ATOL = 1e-9
 EXACT = 1e-12
-
-
-def runner_binary() -> Path:
-    """`airmotor`: $AIRMOTOR_BIN if set, else target/debug/airmotor; missing fails, never skips."""
-    explicit = os.environ.get("AIRMOTOR_BIN")
-    if explicit:
-        path = Path(explicit)
-        if not path.is_file():
-            pytest.fail(f"AIRMOTOR_BIN={explicit} is not a file")
-        return path
-    target = os.environ.get("CARGO_TARGET_DIR")
-    path = (ROOT / target if target else ROOT / "target") / "debug" / "airmotor"
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: build it with `cargo build -p airmotor-runner` or set AIRMOTOR_BIN")
-    return path
 
 
 def run(cmd: list[str]) -> subprocess.CompletedProcess:

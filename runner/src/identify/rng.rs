@@ -18,6 +18,12 @@ impl Rng {
         }
     }
 
+    /// A generator whose SplitMix64 state starts at `state` exactly (no seed scrambling):
+    /// the stream the benchmarks and their Python peers rebuild bit for bit.
+    pub fn from_state(state: u64) -> Rng {
+        Rng { state, spare: None }
+    }
+
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -25,6 +31,11 @@ impl Rng {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1): the top 53 bits over 2^53.
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 
     /// Uniform in (0, 1).

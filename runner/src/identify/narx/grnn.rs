@@ -715,30 +715,11 @@ mod tests {
     use super::super::{Quiet, mse};
     use super::*;
     use crate::identify::rng::Rng;
-    use nalgebra::{DMatrix, DVector};
-
-    /// A design of `n` rows from a row generator.
-    fn design(n: usize, d: usize, mut row: impl FnMut(&mut [f64]) -> f64) -> Design {
-        let mut x = DMatrix::zeros(n, d);
-        let mut y = DVector::zeros(n);
-        let mut buf = vec![0.0; d];
-        for r in 0..n {
-            y[r] = row(&mut buf);
-            for (c, v) in buf.iter().enumerate() {
-                x[(r, c)] = *v;
-            }
-        }
-        Design {
-            x,
-            y,
-            rows: (0..n).collect(),
-        }
-    }
 
     /// Noisy `sin(3 x1) cos(2 x2)` on uniform points in [-1, 1]^2.
     fn smooth(n: usize, noise: f64, seed: u64) -> Design {
         let mut rng = Rng::new(seed);
-        design(n, 2, |x| {
+        Design::generate(n, 2, |x| {
             x[0] = rng.range(-1.0, 1.0);
             x[1] = rng.range(-1.0, 1.0);
             (3.0 * x[0]).sin() * (2.0 * x[1]).cos() + noise * rng.normal()
@@ -892,7 +873,7 @@ mod tests {
     fn clustered(seed: u64) -> Design {
         let mut rng = Rng::new(seed);
         let mut k = 0;
-        design(80, 2, |x| {
+        Design::generate(80, 2, |x| {
             k += 1;
             let (centre, width) = match k % 10 {
                 0 => (5.0 * k as f64 / 80.0, 0.3),

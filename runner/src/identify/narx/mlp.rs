@@ -855,32 +855,13 @@ pub fn fit(
 mod tests {
     use super::super::{Quiet, mse};
     use super::*;
-    use nalgebra::{DMatrix, DVector};
-
-    /// A design of `n` rows from a row generator.
-    fn design(n: usize, d: usize, mut row: impl FnMut(&mut [f64]) -> f64) -> Design {
-        let mut x = DMatrix::zeros(n, d);
-        let mut y = DVector::zeros(n);
-        let mut buf = vec![0.0; d];
-        for r in 0..n {
-            y[r] = row(&mut buf);
-            for (c, v) in buf.iter().enumerate() {
-                x[(r, c)] = *v;
-            }
-        }
-        Design {
-            x,
-            y,
-            rows: (0..n).collect(),
-        }
-    }
 
     /// `n` rows of the NARX system `y(t) = 0.5 y(t-1) + tanh(2 u(t-1)) - 0.3 y(t-1) u(t-2)
     /// + noise`, random multilevel input in [-1, 1], regressors [y(t-1), u(t-1), u(t-2)].
     fn narx(n: usize, noise: f64, seed: u64) -> Design {
         let mut rng = Rng::new(seed);
         let (mut y1, mut u1, mut u2) = (0.0, 0.0, 0.0);
-        design(n, 3, |x| {
+        Design::generate(n, 3, |x| {
             x.copy_from_slice(&[y1, u1, u2]);
             let y = 0.5 * y1 + (2.0 * u1).tanh() - 0.3 * y1 * u2 + noise * rng.normal();
             (y1, u2, u1) = (y, u1, rng.range(-1.0, 1.0));
@@ -1024,7 +1005,7 @@ mod tests {
         // Targets are pure noise: every epoch of fitting the training rows over-fits, and the
         // validation error soon rises.
         let mut rng = Rng::new(11);
-        let d = design(60, 3, |x| {
+        let d = Design::generate(60, 3, |x| {
             for v in x.iter_mut() {
                 *v = rng.range(-1.0, 1.0);
             }

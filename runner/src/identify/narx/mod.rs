@@ -156,6 +156,28 @@ impl Design {
     }
 }
 
+#[cfg(test)]
+impl Design {
+    /// `n` rows of `d` regressors from a generator that fills a row and returns its target
+    /// (for the networks' tests).
+    pub(crate) fn generate(n: usize, d: usize, mut row: impl FnMut(&mut [f64]) -> f64) -> Design {
+        let mut x = DMatrix::zeros(n, d);
+        let mut y = DVector::zeros(n);
+        let mut buf = vec![0.0; d];
+        for r in 0..n {
+            y[r] = row(&mut buf);
+            for (c, v) in buf.iter().enumerate() {
+                x[(r, c)] = *v;
+            }
+        }
+        Design {
+            x,
+            y,
+            rows: (0..n).collect(),
+        }
+    }
+}
+
 /// A static nonlinear map from a regressor vector to the predicted output.
 pub trait Map {
     /// The prediction for one regressor vector (length [`Lags::width`]).
