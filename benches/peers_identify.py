@@ -11,8 +11,10 @@
   ``tests/python/test_peers_arx_rls.py``, the runner's algorithm), per update.
 
 Medians of repeated runs after one warm-up run. OpenBLAS runs on one thread
-(``OPENBLAS_NUM_THREADS=1`` unless set otherwise), like the Rust code. Writes JSON
-(``--json``) and prints a table.
+(``OPENBLAS_NUM_THREADS=1`` unless set otherwise), like the Rust code. Prints a table and,
+with ``--json PATH``, writes the medians in seconds (``results``) with the runs, and the
+versions, the machine and its load average at the start and the end (``meta``), read by
+``benches/report_identify.py``.
 Run with the project's venv: ``.venv/bin/python benches/peers_identify.py --json out.json``.
 """
 
@@ -55,6 +57,25 @@ def build(u: np.ndarray, y: np.ndarray, na: int, nb: int, nk: int = 1) -> tuple[
     cols = [-y[lag - i : n - i] for i in range(1, na + 1)]
     cols += [u[lag - nk - j : n - nk - j] for j in range(nb)]
     return np.column_stack(cols), y[lag:]
+
+
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def load_average() -> list[float] | None:
+    """The 1, 5 and 15 min load averages."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
 
 
 def median_time(fn, runs: int) -> float:
@@ -119,6 +140,7 @@ def main() -> None:
     parser.add_argument("--json", help="write the medians here")
     args = parser.parse_args()
     results: dict[str, dict] = {}
+    load_start = load_average()
     for n in SIZES:
         u, y = data(n, 1)
         x, target = build(u, y, 2, 3)
@@ -135,13 +157,17 @@ def main() -> None:
         x, target = x[:updates], target[:updates]
         tb = median_time(lambda: rls_textbook(x, target), 11) / updates
         ud = median_time(lambda: rls_ud(x, target), 11) / updates
-        results[f"rls_textbook_numpy/{n}"] = {"median_s": tb, "per": "update"}
-        results[f"rls_ud_python/{n}"] = {"median_s": ud, "per": "update"}
+        results[f"rls_textbook_numpy/{n}"] = {"median_s": tb, "per": "update", "runs": 11, "updates": updates}
+        results[f"rls_ud_python/{n}"] = {"median_s": ud, "per": "update", "runs": 11, "updates": updates}
     meta = {
         "python": platform.python_version(),
         "numpy": np.__version__,
-        "machine": platform.processor() or platform.machine(),
+        "machine": cpu_model(),
+        "os": f"{platform.system()} {platform.release()} {platform.machine()}",
+        "cpus": os.cpu_count(),
         "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
+        "load_average_start": load_start,  # 1, 5 and 15 minutes
+        "load_average_end": load_average(),
     }
     for name, r in results.items():
         print(f"{name:28s} {r['median_s'] * 1e6:14.3f} us")

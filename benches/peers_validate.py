@@ -11,7 +11,10 @@ normalisation per test):
 
 Both start from the raw ``u`` and ``e`` arrays and include the derived signals, as the Rust
 function does. The signals follow the Rust benchmark: a 900 / 1050 count PRBS and a coloured
-residual. Prints the medians (and writes them as JSON with ``--json``).
+residual. ``reference`` is timed with OpenBLAS's default thread count and, when threadpoolctl
+is installed, again on 1 and on 2 BLAS threads (``reference_blas_threads_s``). Prints the
+medians and, with ``--json PATH``, writes them in seconds with the versions, the BLAS, the
+machine and its load average at the start and the end (read by ``benches/report_identify.py``).
 
     .venv/bin/python benches/peers_validate.py [--repeat 21] [--json OUT.json]
 """
@@ -20,6 +23,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
 import sys
 import time
 from pathlib import Path
@@ -78,6 +83,39 @@ def signals() -> tuple[np.ndarray, np.ndarray]:
     return u, e
 
 
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def load_average() -> list[float] | None:
+    """The 1, 5 and 15 min load averages."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
+
+
+def blas_info() -> tuple[dict | None, object]:
+    """numpy's BLAS (threadpoolctl's description) and threadpoolctl's ``threadpool_limits``,
+    or (None, None) without threadpoolctl."""
+    try:
+        from threadpoolctl import threadpool_info, threadpool_limits
+    except ImportError:
+        return None, None
+    blas = next((i for i in threadpool_info() if i.get("user_api") == "blas"), None)
+    if blas is None:
+        return None, None
+    keep = ("internal_api", "version", "num_threads", "threading_layer", "architecture")
+    return {k: blas.get(k) for k in keep}, threadpool_limits
+
+
 def median_time(f, repeat: int) -> float:
     f()
     times = []
@@ -93,6 +131,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=21)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
+    load_start = load_average()
     u, e = signals()
     ref = five_tests(u, e)
     fast = correlate(u, e)
@@ -107,8 +146,28 @@ def main() -> None:
         "correlate_s": median_time(lambda: correlate(u, e), args.repeat),
         "max_difference": worst,
     }
+    blas, limits = blas_info()
+    if limits is not None:
+        by_threads = {}
+        for threads in (1, 2):
+            with limits(limits=threads, user_api="blas"):
+                by_threads[str(threads)] = median_time(lambda: five_tests(u, e), args.repeat)
+        result["reference_blas_threads_s"] = by_threads
+    result.update(
+        {
+            "repeat": args.repeat,
+            "blas": blas,  # num_threads: the default, used by reference_s and correlate_s
+            "machine": cpu_model(),
+            "os": f"{platform.system()} {platform.release()} {platform.machine()}",
+            "cpus": os.cpu_count(),
+            "load_average_start": load_start,  # 1, 5 and 15 minutes
+            "load_average_end": load_average(),
+        }
+    )
     for key in ("reference_s", "correlate_s"):
         print(f"{key[:-2]:>10}: {result[key] * 1e3:8.3f} ms (median of {args.repeat})")
+    for threads, t in result.get("reference_blas_threads_s", {}).items():
+        print(f"{'reference':>10}: {t * 1e3:8.3f} ms (median of {args.repeat}, {threads} BLAS thread(s))")
     if args.json:
         args.json.write_text(json.dumps(result, indent=2))
 

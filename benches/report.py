@@ -220,6 +220,52 @@ def fmt_time(seconds: float) -> str:
     return f"{seconds * 1e3:.3f} ms"
 
 
+def fmt_load(load: list[float] | None) -> str:
+    """A load average triple as `1.00 / 0.90 / 0.80` (or `unknown`)."""
+    return "unknown" if not load else " / ".join(f"{v:.2f}" for v in load)
+
+
+def load_note(peak: float, limit: float) -> list[str]:
+    """The warning a section carries when the load average went above `limit`."""
+    if peak <= limit:
+        return []
+    return [
+        f"- **note**: the load average reached {peak:.2f} (above {limit:g}): other work shared the two",
+        "  cores during this session (each benchmark was run once), so these figures are noisier, and",
+        "  likely slower, than on an idle machine.",
+    ]
+
+
+def splice(text: str, new: list[str], heading: str, before: str | None = None) -> str:
+    """`text` with the section under `heading` (a line equal to it or starting with it and a
+    space) replaced by `new`, up to the next `## ` heading; else `new` inserted before the
+    section `before`, else appended. The rest of the text is kept byte for byte."""
+
+    def at(name: str) -> int | None:
+        return next((i for i, line in enumerate(lines) if line == name or line.startswith(name + " ")), None)
+
+    lines = text.split("\n")
+    start = at(heading)
+    if start is None:
+        start = at(before) if before else None
+        if start is None:
+            while lines and lines[-1] == "":
+                lines.pop()
+            return "\n".join(lines + new)
+        end = start
+    else:
+        end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines))
+    while start > 0 and lines[start - 1] == "":  # `new` brings its own blank line before
+        start -= 1
+    tail = lines[end:]
+    if tail:  # and its own blank line after
+        while tail and tail[0] == "":
+            tail.pop(0)
+        if new and new[-1] != "":
+            new = new + [""]
+    return "\n".join(lines[:start] + new + tail)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fmpy", type=Path, required=True)

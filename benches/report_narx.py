@@ -24,7 +24,18 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from report import ROOT, command, cpu_model, criterion_median, fmt_time, goal, load_json  # noqa: E402
+from report import (  # noqa: E402
+    ROOT,
+    command,
+    cpu_model,
+    criterion_median,
+    fmt_load,
+    fmt_time,
+    goal,
+    load_json,
+    load_note,
+    splice,
+)
 
 HEADING = "## Nonlinear identification"
 
@@ -44,10 +55,6 @@ def fmt_n(n: int) -> str:
 
 def ratio(peer: float, rust: float) -> str:
     return f"{peer / rust:,.1f}x"
-
-
-def fmt_load(load: list[float] | None) -> str:
-    return "unknown" if not load else " / ".join(f"{v:.2f}" for v in load)
 
 
 def section(criterion: Path, since: float, peers: dict, criterion_load: list[float] | None) -> list[str]:
@@ -95,12 +102,7 @@ def section(criterion: Path, since: float, peers: dict, criterion_load: list[flo
         f" {meta.get('scikit_learn', 'unknown')}; OpenBLAS threads: {meta.get('openblas_threads') or 'default'}",
         f"- code: {commit}",
     ]
-    if peak > LOAD_NOTE:
-        lines += [
-            f"- **note**: the load average reached {peak:.2f} (above {LOAD_NOTE:g}): other work shared the two",
-            "  cores during this session (each benchmark was run once), so these figures are noisier, and",
-            "  likely slower, than on an idle machine.",
-        ]
+    lines += load_note(peak, LOAD_NOTE)
 
     # OLS term selection.
     ols = {n: rust(f"ols_select/{n}") for n in OLS_SIZES}
@@ -216,22 +218,6 @@ def section(criterion: Path, since: float, peers: dict, criterion_load: list[flo
     return lines
 
 
-def splice(text: str, new: list[str]) -> str:
-    """`text` with its HEADING section replaced by `new` (from the heading to the next `## `
-    heading or the end), or with `new` appended when it has none."""
-    lines = text.split("\n")
-    try:
-        start = lines.index(HEADING)
-    except ValueError:
-        while lines and lines[-1] == "":
-            lines.pop()
-        return "\n".join(lines + new)
-    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines))
-    while start > 0 and lines[start - 1] == "":  # `new` brings its own blank line
-        start -= 1
-    return "\n".join(lines[:start] + new + lines[end:])
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--peers", type=Path, required=True, help="benches/peers_narx.py's JSON")
@@ -243,7 +229,7 @@ def main() -> None:
     criterion_load = [float(v) for v in args.criterion_load.split()[:3]] if args.criterion_load else None
     new = section(args.criterion, args.since, load_json(args.peers, args.since), criterion_load)
     old = args.out.read_text() if args.out.is_file() else ""
-    args.out.write_text(splice(old, new))
+    args.out.write_text(splice(old, new, HEADING))
     print(f"wrote {HEADING[3:]} in {args.out}")
 
 

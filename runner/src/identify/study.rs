@@ -312,14 +312,25 @@ fn report_of(
             m.noise_variance,
             None,
         ),
-        Identified::Narx(m) => (
-            None,
-            Some(m.lags),
-            m.network.parameters(&m.lags),
-            m.parameter_count(),
-            m.training.error,
-            Some(m.training.clone()),
-        ),
+        Identified::Narx(m) => {
+            // The one-step error variance in the model's scaled units, as for linear models.
+            let scale = m.output_scaling.scale;
+            let (sum, count) = residuals
+                .iter()
+                .zip(&osa.used)
+                .filter(|(_, used)| **used)
+                .fold((0.0, 0usize), |(s, c), (e, _)| {
+                    (s + (e / scale).powi(2), c + 1)
+                });
+            (
+                None,
+                Some(m.lags),
+                m.network.parameters(&m.lags),
+                m.parameter_count(),
+                sum / count.max(1) as f64,
+                Some(m.training.clone()),
+            )
+        }
     };
     ModelReport {
         name: spec.name.clone(),
