@@ -30,6 +30,7 @@ import time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the thread setting, which numpy reads on import)
+from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
 RLS_SIZES = ((2, 3), (5, 6), (10, 11), (17, 18))
@@ -57,25 +58,6 @@ def build(u: np.ndarray, y: np.ndarray, na: int, nb: int, nk: int = 1) -> tuple[
     cols = [-y[lag - i : n - i] for i in range(1, na + 1)]
     cols += [u[lag - nk - j : n - nk - j] for j in range(nb)]
     return np.column_stack(cols), y[lag:]
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def load_average() -> list[float] | None:
-    """The 1, 5 and 15 min load averages."""
-    try:
-        return [round(v, 2) for v in os.getloadavg()]
-    except OSError:
-        return None
 
 
 def median_time(fn, runs: int) -> float:

@@ -81,21 +81,12 @@ from importlib.metadata import version
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the thread setting, which numpy reads on import)
+from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
 
 OLS_SIZES = (500, 100_000)
 TERMS = 10
 GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 MASK64 = (1 << 64) - 1
-
-
-def cpu_model() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def median_time(fn, runs: int) -> float:
@@ -365,13 +356,6 @@ def bench_mlp(results: dict) -> None:
                 "median_s": median, "runs": runs, "iterations": int(model.n_iter_), "weights": weights,
                 "train_mse": mse,
             }  # fmt: skip
-
-
-def load_average() -> list[float] | None:
-    try:
-        return [round(v, 2) for v in os.getloadavg()]
-    except OSError:
-        return None
 
 
 def main() -> None:

@@ -31,6 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
+from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 from test_peers_correlation import five_tests  # noqa: E402
 
@@ -81,25 +83,6 @@ def signals() -> tuple[np.ndarray, np.ndarray]:
     e = w.copy()
     e[1:] += 0.2 * w[:-1]
     return u, e
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def load_average() -> list[float] | None:
-    """The 1, 5 and 15 min load averages."""
-    try:
-        return [round(v, 2) for v in os.getloadavg()]
-    except OSError:
-        return None
 
 
 def blas_info() -> tuple[dict | None, object]:

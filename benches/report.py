@@ -63,6 +63,14 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def load_average() -> list[float] | None:
+    """The 1, 5 and 15 min load averages."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
+
+
 def criterion_median(directory: Path, bench_id: str, since: float) -> float:
     """Median point estimate in seconds."""
     # criterion stores group/function as nested folders, and flattens the slashes of a
