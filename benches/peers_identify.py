@@ -30,7 +30,7 @@ import time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the thread setting, which numpy reads on import)
-from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
+from report import load_average, machine  # noqa: E402  (benches/ is on sys.path)
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
 RLS_SIZES = ((2, 3), (5, 6), (10, 11), (17, 18))
@@ -144,12 +144,8 @@ def main() -> None:
     meta = {
         "python": platform.python_version(),
         "numpy": np.__version__,
-        "machine": cpu_model(),
-        "os": f"{platform.system()} {platform.release()} {platform.machine()}",
-        "cpus": os.cpu_count(),
         "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
-        "load_average_start": load_start,  # 1, 5 and 15 minutes
-        "load_average_end": load_average(),
+        **machine(load_start),
     }
     for name, r in results.items():
         print(f"{name:28s} {r['median_s'] * 1e6:14.3f} us")

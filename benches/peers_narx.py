@@ -81,7 +81,7 @@ from importlib.metadata import version
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402  (after the thread setting, which numpy reads on import)
-from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
+from report import load_average, machine  # noqa: E402  (benches/ is on sys.path)
 
 OLS_SIZES = (500, 100_000)
 TERMS = 10
@@ -375,12 +375,8 @@ def main() -> None:
         "anfis_toolbox": version("anfis-toolbox"),
         "scikit_learn": version("scikit-learn"),
         "scipy": version("scipy"),
-        "machine": cpu_model(),
-        "os": f"{platform.system()} {platform.release()} {platform.machine()}",
-        "cpus": os.cpu_count(),
         "openblas_threads": os.environ.get("OPENBLAS_NUM_THREADS"),
-        "load_average_start": load_start,  # 1, 5 and 15 minutes
-        "load_average_end": load_average(),
+        **machine(load_start),
     }
     for name, r in results.items():
         print(f"{name:28s} {r['median_s'] * 1e3:12.3f} ms  (median of {r['runs']})")

@@ -24,14 +24,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from report import cpu_model, load_average  # noqa: E402  (benches/ is on sys.path)
+from report import load_average, machine  # noqa: E402  (benches/ is on sys.path)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 from test_peers_correlation import five_tests  # noqa: E402
@@ -140,11 +139,7 @@ def main() -> None:
         {
             "repeat": args.repeat,
             "blas": blas,  # num_threads: the default, used by reference_s and correlate_s
-            "machine": cpu_model(),
-            "os": f"{platform.system()} {platform.release()} {platform.machine()}",
-            "cpus": os.cpu_count(),
-            "load_average_start": load_start,  # 1, 5 and 15 minutes
-            "load_average_end": load_average(),
+            **machine(load_start),
         }
     )
     for key in ("reference_s", "correlate_s"):

@@ -71,6 +71,17 @@ def load_average() -> list[float] | None:
         return None
 
 
+def machine(load_start: list[float] | None) -> dict:
+    """What a peer script records of the machine it ran on (load at its start and now)."""
+    return {
+        "machine": cpu_model(),
+        "os": f"{platform.system()} {platform.release()} {platform.machine()}",
+        "cpus": os.cpu_count(),
+        "load_average_start": load_start,  # 1, 5 and 15 minutes
+        "load_average_end": load_average(),
+    }
+
+
 def criterion_median(directory: Path, bench_id: str, since: float) -> float:
     """Median point estimate in seconds."""
     # criterion stores group/function as nested folders, and flattens the slashes of a
@@ -272,6 +283,18 @@ def splice(text: str, new: list[str], heading: str, before: str | None = None) -
         if new and new[-1] != "":
             new = new + [""]
     return "\n".join(lines[:start] + new + tail)
+
+
+def parse_load(text: str | None) -> list[float] | None:
+    """`--criterion-load`'s text (as /proc/loadavg writes it) as the 1, 5, 15 min averages."""
+    return [float(v) for v in text.split()[:3]] if text else None
+
+
+def write_section(out: Path, new: list[str], heading: str, before: str | None = None) -> None:
+    """Replaces (or adds) one section of `out`, leaving the rest as it was."""
+    old = out.read_text() if out.is_file() else ""
+    out.write_text(splice(old, new, heading, before))
+    print(f"wrote {heading[3:]} in {out}")
 
 
 def main() -> None:

@@ -34,7 +34,8 @@ from report import (  # noqa: E402
     goal,
     load_json,
     load_note,
-    splice,
+    parse_load,
+    write_section,
 )
 
 HEADING = "## Nonlinear identification"
@@ -226,11 +227,9 @@ def main() -> None:
     parser.add_argument("--criterion-load", help="the 1, 5, 15 min load averages before the narx criterion runs")
     parser.add_argument("--out", type=Path, default=ROOT / "BENCHMARKS.md")
     args = parser.parse_args()
-    criterion_load = [float(v) for v in args.criterion_load.split()[:3]] if args.criterion_load else None
+    criterion_load = parse_load(args.criterion_load)
     new = section(args.criterion, args.since, load_json(args.peers, args.since), criterion_load)
-    old = args.out.read_text() if args.out.is_file() else ""
-    args.out.write_text(splice(old, new, HEADING))
-    print(f"wrote {HEADING[3:]} in {args.out}")
+    write_section(args.out, new, HEADING)
 
 
 if __name__ == "__main__":
