@@ -10,7 +10,7 @@
 //! widened by half its span on each side) before feeding it back and reporting it: a network
 //! that extrapolates without bound then saturates instead of running away to infinity.
 
-use super::predict::{Mode, Prediction};
+use super::predict::{Mode, Prediction, clipped_segments};
 use crate::identify::data::Dataset;
 use crate::identify::narx::model::NarxModel;
 
@@ -30,13 +30,8 @@ pub fn predict(model: &NarxModel, data: &Dataset, mode: Mode) -> Prediction {
     let mut yhat = data.y[..n].to_vec();
     let mut used = vec![false; n];
     let mut x = vec![0.0; lags.width()];
-    let mut done = 0usize;
-    for seg in &data.segments {
-        let (s, t) = (seg.start.max(done), seg.end.min(n));
-        if s >= t {
-            continue;
-        }
-        done = t;
+    for seg in clipped_segments(&data.segments, n) {
+        let (s, t) = (seg.start, seg.end);
         for k in (s + n0).min(t)..t {
             match mode {
                 Mode::OneStep => lags.fill(&y, &u, &e, k, &mut x),

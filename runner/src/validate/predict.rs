@@ -146,14 +146,8 @@ pub fn predict(model: &LinearModel, data: &Dataset, mode: Mode) -> Prediction {
     let mut x = vec![0.0; if p.f.is_empty() { 0 } else { n }];
     let keep_e = !p.c.is_empty() && mode == Mode::OneStep;
     let mut e = vec![0.0; if keep_e { n } else { 0 }];
-    let mut done = 0usize;
-    for seg in &data.segments {
-        let (s, t) = (seg.start.max(done), seg.end.min(n));
-        if s >= t {
-            continue;
-        }
-        done = t;
-        let r = s..t;
+    for r in clipped_segments(&data.segments, n) {
+        let (s, t) = (r.start, r.end);
         let state = |v: &[f64]| if v.is_empty() { 0..0 } else { r.clone() };
         let (rx, re) = (state(&x), state(&e));
         // The scaled prediction goes into yhat, then back to raw units.
@@ -175,6 +169,22 @@ pub fn predict(model: &LinearModel, data: &Dataset, mode: Mode) -> Prediction {
         }
     }
     Prediction { yhat, used }
+}
+
+/// The segments cut to the first `n` samples, without overlap and in order, empty ones left
+/// out: what both predictors walk, whatever the segment list holds.
+pub(crate) fn clipped_segments(
+    segments: &[std::ops::Range<usize>],
+    n: usize,
+) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+    let mut done = 0usize;
+    segments.iter().filter_map(move |seg| {
+        let (s, t) = (seg.start.max(done), seg.end.min(n));
+        (s < t).then(|| {
+            done = t;
+            s..t
+        })
+    })
 }
 
 /// Anything that predicts a data set in the two modes.
