@@ -1,14 +1,18 @@
 //! Builds the C shim that receives FMI 2's variadic log calls, and the C test FMUs of
 //! `c_fmus/` as shared libraries in `OUT_DIR` (their paths reach `src/fixtures.rs` as
-//! `AIRMOTOR_C_FMU_*` environment variables at compile time).
+//! `AIRMOTOR_C_FMU_*` environment variables at compile time). Each test FMU is its model file
+//! `c_fmus/<Model>/<Model>.c` linked with the harness (`c_fmus/harness/harness.c`) and the
+//! glue of its FMI version (`c_fmus/harness/fmi2.c` or `fmi3.c`).
 
 use std::path::{Path, PathBuf};
 
-/// One shared library to build: its file name in `OUT_DIR`, its source and extra flags.
+/// One shared library to build: its environment variable, file name in `OUT_DIR`, model,
+/// FMI version and extra flags.
 struct Library {
     env: &'static str,
     file: &'static str,
-    source: &'static str,
+    model: &'static str,
+    fmi: u8,
     defines: &'static [&'static str],
 }
 
@@ -16,25 +20,36 @@ const LIBRARIES: &[Library] = &[
     Library {
         env: "AIRMOTOR_C_FMU_COUNTER",
         file: "Counter.so",
-        source: "c_fmus/Counter/Counter.c",
+        model: "Counter",
+        fmi: 2,
         defines: &[],
     },
     Library {
         env: "AIRMOTOR_C_FMU_COUNTER_NO_GET_STRING_STATUS",
         file: "Counter-no-fmi2GetStringStatus.so",
-        source: "c_fmus/Counter/Counter.c",
+        model: "Counter",
+        fmi: 2,
         defines: &["-DOMIT_FMI2_GET_STRING_STATUS"],
     },
     Library {
         env: "AIRMOTOR_C_FMU_INTEGRATOR",
         file: "Integrator.so",
-        source: "c_fmus/Integrator/Integrator.c",
+        model: "Integrator",
+        fmi: 3,
         defines: &[],
     },
     Library {
         env: "AIRMOTOR_C_FMU_TRIVIAL",
         file: "Trivial.so",
-        source: "c_fmus/Trivial/Trivial.c",
+        model: "Trivial",
+        fmi: 2,
+        defines: &[],
+    },
+    Library {
+        env: "AIRMOTOR_C_FMU_ALLOCATOR",
+        file: "Allocator.so",
+        model: "Allocator",
+        fmi: 2,
         defines: &[],
     },
 ];
@@ -46,15 +61,8 @@ fn main() {
         .warnings(true)
         .compile("fmi2_logger");
 
-    for path in [
-        "c_fmus/common/fmi2_decls.h",
-        "c_fmus/common/fmi3_decls.h",
-        "c_fmus/Counter/Counter.c",
-        "c_fmus/Integrator/Integrator.c",
-        "c_fmus/Trivial/Trivial.c",
-    ] {
-        println!("cargo:rerun-if-changed={path}");
-    }
+    // A folder: cargo rebuilds when anything below it changes.
+    println!("cargo:rerun-if-changed=c_fmus");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));
     let compiler = cc::Build::new().get_compiler();
     for lib in LIBRARIES {
@@ -73,7 +81,9 @@ fn build_shared(compiler: &cc::Tool, lib: &Library, target: &Path) {
         .args(lib.defines)
         .arg("-o")
         .arg(target)
-        .arg(lib.source)
+        .arg(format!("c_fmus/{0}/{0}.c", lib.model))
+        .arg("c_fmus/harness/harness.c")
+        .arg(format!("c_fmus/harness/fmi{}.c", lib.fmi))
         .arg("-lm");
     let output = match command.output() {
         Ok(output) => output,

@@ -209,3 +209,50 @@ fn info_lists_capabilities_and_variables() {
     assert!(text.contains("get/set state: yes"));
     assert!(text.contains("valve_command") && text.contains("rev/min"));
 }
+
+/// The Allocator FMU with these start values: its `zeros` output at the end, and every
+/// message the run logged (the instance is freed before `simulate` returns).
+fn allocator_run(values: &[&str]) -> (f64, Vec<airmotor_runner::import::LogRecord>) {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("alloc.csv");
+    let log = Arc::new(Log::new(false));
+    let options = SimulateOptions {
+        output_file: Some(out.clone()),
+        start_values: values.iter().map(|v| (*v).to_owned()).collect(),
+        output_variables: vec!["zeros".into()],
+        ..Default::default()
+    };
+    simulate(&fixtures::c_fmu("Allocator"), &options, log.clone()).expect("the run succeeds");
+    let (_, rows) = csv(&out);
+    (rows.last().expect("rows")[1], log.records())
+}
+
+#[test]
+fn fmi2_memory_callbacks_are_calloc_and_free_and_count_what_is_left() {
+    // The FMU calls allocateMemory unchecked: a NULL callback would crash the runner here.
+    let (zeros, log) = allocator_run(&[]);
+    assert_eq!(zeros, 0.0, "allocateMemory has calloc semantics");
+    assert!(log.is_empty(), "nothing to report: {log:?}");
+
+    let (_, log) = allocator_run(&["blocks=5", "size=10", "leak=2"]);
+    let leaks: Vec<_> = log.iter().filter(|r| r.category == "memory").collect();
+    assert_eq!(leaks.len(), 1, "{log:?}");
+    assert_eq!(leaks[0].status, Status::Warning);
+    assert!(
+        leaks[0]
+            .message
+            .contains("2 allocation(s) of 160 bytes from allocateMemory unfreed"),
+        "{}",
+        leaks[0].message
+    );
+
+    let (_, log) = allocator_run(&["double_free=true"]);
+    let reports: Vec<_> = log.iter().filter(|r| r.category == "memory").collect();
+    assert_eq!(reports.len(), 1, "{log:?}");
+    assert_eq!(reports[0].status, Status::Error);
+    assert!(
+        reports[0].message.contains("freed twice") && reports[0].message.contains("ignored"),
+        "{}",
+        reports[0].message
+    );
+}

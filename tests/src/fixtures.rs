@@ -8,10 +8,14 @@
 //! * [`c_fmu`]`("Trivial")`: FMI 2.0 co-simulation, `binaries/linux64/Trivial.so`: one Real
 //!   input `u` (value reference 0), one Real output `y = u` (1), no internal work - for
 //!   benchmarks of an importer's own cost per step.
+//! * [`c_fmu`]`("Allocator")`: FMI 2.0 co-simulation, `binaries/linux64/Allocator.so`: takes all
+//!   its memory from the importer's `allocateMemory` / `freeMemory`, calling them unchecked;
+//!   parameters `blocks`, `size`, `leak` (blocks not freed at fmi2FreeInstance) and
+//!   `double_free`; output `zeros` (0 when allocateMemory has calloc semantics).
 //! * [`malformed`]: a `.fmu` derived from the valid Counter with exactly one thing broken.
 //!
-//! The sources are in `tests/c_fmus/`; `build.rs` compiles them with the C compiler that `cc`
-//! finds. Archives are written once per process under this crate's `OUT_DIR`, each to a
+//! The sources are in `tests/c_fmus/`: one model file per FMU on the shared harness
+//! (`tests/c_fmus/harness/`); `build.rs` compiles them with the C compiler that `cc` finds. Archives are written once per process under this crate's `OUT_DIR`, each to a
 //! temporary file that is then renamed into place, so parallel tests and test processes can
 //! share them. Every fixture function panics if it cannot build its fixture.
 
@@ -137,6 +141,7 @@ pub const OVERSIZED_ENTRY_NAME: &str = "resources/zeros.bin";
 const COUNTER_XML: &str = include_str!("../c_fmus/Counter/modelDescription.xml");
 const INTEGRATOR_XML: &str = include_str!("../c_fmus/Integrator/modelDescription.xml");
 const TRIVIAL_XML: &str = include_str!("../c_fmus/Trivial/modelDescription.xml");
+const ALLOCATOR_XML: &str = include_str!("../c_fmus/Allocator/modelDescription.xml");
 
 /// The platform folder and library path inside the archive of a C FMU.
 fn binary_entry(name: &str) -> String {
@@ -144,7 +149,10 @@ fn binary_entry(name: &str) -> String {
         "Counter" => "binaries/linux64/Counter.so".to_owned(),
         "Integrator" => "binaries/x86_64-linux/Integrator.so".to_owned(),
         "Trivial" => "binaries/linux64/Trivial.so".to_owned(),
-        other => panic!("no C test FMU {other:?} (there are Counter, Integrator and Trivial)"),
+        "Allocator" => "binaries/linux64/Allocator.so".to_owned(),
+        other => {
+            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
+        }
     }
 }
 
@@ -155,7 +163,10 @@ pub fn model_description(name: &str) -> &'static str {
         "Counter" => COUNTER_XML,
         "Integrator" => INTEGRATOR_XML,
         "Trivial" => TRIVIAL_XML,
-        other => panic!("no C test FMU {other:?} (there are Counter, Integrator and Trivial)"),
+        "Allocator" => ALLOCATOR_XML,
+        other => {
+            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
+        }
     }
 }
 
@@ -166,7 +177,10 @@ pub fn c_fmu_library(name: &str) -> PathBuf {
         "Counter" => env!("AIRMOTOR_C_FMU_COUNTER"),
         "Integrator" => env!("AIRMOTOR_C_FMU_INTEGRATOR"),
         "Trivial" => env!("AIRMOTOR_C_FMU_TRIVIAL"),
-        other => panic!("no C test FMU {other:?} (there are Counter, Integrator and Trivial)"),
+        "Allocator" => env!("AIRMOTOR_C_FMU_ALLOCATOR"),
+        other => {
+            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
+        }
     })
 }
 

@@ -3,6 +3,7 @@
 //! are read, and frees itself on drop.
 
 use super::log::{Log, LogRecord, Status};
+use super::memory;
 use super::{Api, Fmu, ImportError, Loaded, release_once};
 use fmi_abi::fmi2::{FMI2_CO_SIMULATION, fmi2CallbackFunctions};
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
@@ -99,6 +100,8 @@ pub struct Instance {
     sink: Box<Sink>,
     _shim: Box<ShimEnv>,
     _callbacks: Box<fmi2CallbackFunctions>,
+    /// The owner of this instance's FMI 2 allocations in the memory table (0 for FMI 3).
+    memory: u64,
     once_per_process: Option<String>,
     start: f64,
     stop: Option<f64>,
@@ -136,11 +139,16 @@ impl Instance {
                     runner_fmi2_logger as *const (),
                 )
             }),
-            allocateMemory: None,
-            freeMemory: None,
+            allocateMemory: Some(memory::allocate),
+            freeMemory: Some(memory::release),
             stepFinished: None,
             componentEnvironment: (&mut *shim as *mut ShimEnv).cast(),
         });
+        let memory = match fmu.api() {
+            Api::Fmi2(_) => memory::register(name, sink.log.clone()),
+            Api::Fmi3(_) => 0,
+        };
+        let scope = memory::Scope::enter(memory);
         let handle = match fmu.api() {
             // SAFETY: arguments as FMI 2.0 defines them; the callbacks and strings outlive the call
             // (the callbacks and shim for the instance's whole life).
@@ -179,7 +187,11 @@ impl Instance {
             .as_ref()
             .is_some_and(|c| c.can_be_instantiated_only_once_per_process);
         let once_per_process = once.then(|| fmu.model_identifier().to_owned());
+        drop(scope);
         if handle.is_null() {
+            if memory != 0 {
+                memory::finish(memory);
+            }
             if let Some(id) = &once_per_process {
                 release_once(id);
             }
@@ -197,6 +209,7 @@ impl Instance {
             sink,
             _shim: shim,
             _callbacks: callbacks,
+            memory,
             once_per_process,
             start: 0.0,
             stop: None,
@@ -245,7 +258,10 @@ impl Instance {
         f: impl FnOnce() -> c_int,
     ) -> Result<Status, ImportError> {
         let before = self.sink.log.len();
-        let code = f();
+        let code = {
+            let _scope = memory::Scope::enter(self.memory);
+            f()
+        };
         self.check(function, code, before)
     }
 
@@ -472,6 +488,7 @@ impl Instance {
                     return Ok(StepOutcome::Completed);
                 }
                 let (mut terminated, mut time) = (0 as c_int, t);
+                let _scope = memory::Scope::enter(self.memory);
                 // SAFETY: pointers to our locals; fmi2Terminated = 3, fmi2LastSuccessfulTime = 2.
                 unsafe {
                     (f.get_boolean_status)(handle, 3, &mut terminated);
@@ -524,8 +541,24 @@ impl Drop for Instance {
     fn drop(&mut self) {
         let h = self.handle;
         match self.api {
-            // SAFETY: the handle is live and freed exactly once, here.
-            Api::Fmi2(f) => unsafe { (f.free_instance)(h) },
+            Api::Fmi2(f) => {
+                let scope = memory::Scope::enter(self.memory);
+                // SAFETY: the handle is live and freed exactly once, here.
+                unsafe { (f.free_instance)(h) };
+                drop(scope);
+                let leak = memory::finish(self.memory);
+                if leak.allocations > 0 {
+                    self.sink.log.push(LogRecord {
+                        instance: self.sink.name.clone(),
+                        status: Status::Warning,
+                        category: "memory".into(),
+                        message: format!(
+                            "fmi2FreeInstance left {} allocation(s) of {} bytes from allocateMemory unfreed: the FMU leaks memory",
+                            leak.allocations, leak.bytes
+                        ),
+                    });
+                }
+            }
             // SAFETY: the handle is live and freed exactly once, here.
             Api::Fmi3(f) => unsafe { (f.free_instance)(h) },
         }

@@ -6,6 +6,7 @@ pub mod archive;
 pub mod binary;
 pub mod instance;
 mod log;
+pub mod memory;
 
 pub use instance::{Instance, StepOutcome};
 pub use log::{Log, LogRecord, Status};
