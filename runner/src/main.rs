@@ -6,10 +6,12 @@ use airmotor_runner::identify::model::Identified;
 use airmotor_runner::identify::progress::TerminalProgress;
 use airmotor_runner::identify::spec::ModelSpec;
 use airmotor_runner::identify::study::{self, StudyOptions};
-use airmotor_runner::import::{Fmu, Log};
+use airmotor_runner::import::{Fmu, Interface, Log};
+use airmotor_runner::me::SolverOptions;
 use airmotor_runner::record::write_atomic;
 use airmotor_runner::run::run_scenario;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
+use airmotor_runner::solver::SolverKind;
 use airmotor_runner::validate::predict::Mode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -60,6 +62,19 @@ enum Command {
         /// A variable to record (repeatable; default: every output).
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
+        /// `cs` (co-simulation), `me` (model exchange: the runner's solver integrates the FMU)
+        /// or `auto` (co-simulation where the FMU has it).
+        #[arg(long, default_value = "auto")]
+        interface: Interface,
+        /// Model exchange: `dopri5` (adaptive Dormand-Prince 5(4)), `bdf2` (stiff) or `euler`.
+        #[arg(long, default_value = "dopri5")]
+        solver: SolverKind,
+        /// Model exchange: relative tolerance (default: the FMU's default experiment, else 1e-5).
+        #[arg(long)]
+        relative_tolerance: Option<f64>,
+        /// Model exchange: largest solver step; Euler's fixed step (default: the communication step).
+        #[arg(long)]
+        max_step: Option<f64>,
     },
     /// Identify linear and nonlinear (NARX) models from input/output data in a CSV file, and validate them.
     Identify {
@@ -240,8 +255,18 @@ fn main() -> ExitCode {
             output_file,
             start_values,
             output_variables,
+            interface,
+            solver,
+            relative_tolerance,
+            max_step,
         } => {
             let options = SimulateOptions {
+                interface: *interface,
+                solver: SolverOptions {
+                    solver: *solver,
+                    relative_tolerance: *relative_tolerance,
+                    max_step: *max_step,
+                },
                 start_time: *start_time,
                 stop_time: *stop_time,
                 step_size: *step_size,
@@ -258,6 +283,20 @@ fn main() -> ExitCode {
                         outcome.rows,
                         outcome.file.display()
                     );
+                    if let Some(me) = outcome.me {
+                        eprintln!(
+                            "model exchange: {} solver steps ({} rejected, {} evaluations), {} time, {} state and {} step events",
+                            me.solver.steps,
+                            me.solver.rejected,
+                            me.solver.evaluations,
+                            me.time_events,
+                            me.state_events,
+                            me.step_events
+                        );
+                    }
+                    if let Some(t) = &outcome.terminated_by {
+                        eprintln!("terminated early by {t}");
+                    }
                     0
                 })
                 .map_err(anyhow::Error::from)

@@ -3,7 +3,7 @@
 //! connections or Jacobi, algebraic loops detected and named before anything runs.
 
 use crate::import::StepOutcome;
-use crate::unit::{Direction, PortType, Unit, UnitError, Value};
+use crate::unit::{Direction, Unit, UnitError, Value};
 use std::collections::BTreeSet;
 
 /// A port of a unit.
@@ -224,9 +224,9 @@ impl Plan {
                     to.ty
                 )));
             }
-            if from.ty == PortType::String {
+            if !from.ty.is_numeric() {
                 return Err(MasterError::Plan(format!(
-                    "connection {} -> {}: String connections are not supported",
+                    "connection {} -> {}: String and Binary connections are not supported",
                     name(c.from),
                     name(c.to)
                 )));
@@ -246,9 +246,9 @@ impl Plan {
                     name(d.target)
                 )));
             }
-            if p.ty == PortType::String {
+            if !p.ty.is_numeric() {
                 return Err(MasterError::Plan(format!(
-                    "`{}` is a String input: stimuli drive numbers only",
+                    "`{}` is a String or Binary input: stimuli drive numbers only",
                     name(d.target)
                 )));
             }
@@ -260,9 +260,9 @@ impl Plan {
             }
         }
         for &r in record {
-            if port(r).ty == PortType::String {
+            if !port(r).ty.is_numeric() {
                 return Err(MasterError::Plan(format!(
-                    "`{}` is a String variable: only numbers are recorded",
+                    "`{}` is a String or Binary variable: only numbers are recorded",
                     name(r)
                 )));
             }
@@ -602,7 +602,7 @@ fn gauss_seidel_order(n: usize, connections: &[Connection]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::unit::Port;
+    use crate::unit::{Port, PortType};
 
     /// y = gain * u (direct feedthrough when `through`) or y(t+h) = y + h * u (integrator).
     struct Mock {

@@ -72,22 +72,43 @@ pub struct CsvSink {
     formats: Vec<Format>,
     /// The recorded values, kept for the summary and for identification later.
     pub keep: Option<Vec<Vec<f64>>>,
+    /// The separator written before each value: `,` between columns, a space between the
+    /// elements of an array column.
+    separators: Vec<u8>,
 }
 
 impl CsvSink {
     /// Starts a CSV file with columns `time` and `names`; `keep` also keeps the rows in memory.
     pub fn create(target: &Path, names: &[String], keep: bool) -> std::io::Result<CsvSink> {
+        CsvSink::create_grouped(target, names, &vec![1; names.len()], keep)
+    }
+
+    /// As [`CsvSink::create`], column `i` holding `widths[i]` values separated by spaces (an
+    /// array, as FMPy writes it); a row then has `widths` summed values.
+    pub fn create_grouped(
+        target: &Path,
+        names: &[String],
+        widths: &[usize],
+        keep: bool,
+    ) -> std::io::Result<CsvSink> {
         let mut file = AtomicFile::create(target)?;
         let header: Vec<String> = std::iter::once("time")
             .chain(names.iter().map(String::as_str))
             .map(|n| format!("\"{}\"", n.replace('"', "\"\"")))
             .collect();
         writeln!(file.writer(), "{}", header.join(","))?;
+        let separators = widths
+            .iter()
+            .flat_map(|&w| {
+                std::iter::once(b',').chain(std::iter::repeat_n(b' ', w.saturating_sub(1)))
+            })
+            .collect();
         Ok(CsvSink {
             file,
             line: Vec::with_capacity(CHUNK + 4096),
             formats: Vec::new(),
             keep: keep.then(Vec::new),
+            separators,
         })
     }
 
@@ -239,8 +260,12 @@ impl Sink for CsvSink {
             self.formats = vec![Format::Search(0); values.len() + 1];
         }
         self.formats[0].push(&mut self.line, time);
-        for (format, &v) in self.formats[1..].iter_mut().zip(values) {
-            self.line.push(b',');
+        for ((format, &v), &separator) in self.formats[1..]
+            .iter_mut()
+            .zip(values)
+            .zip(self.separators.iter().chain(std::iter::repeat(&b',')))
+        {
+            self.line.push(separator);
             format.push(&mut self.line, v);
         }
         self.line.push(b'\n');

@@ -1,15 +1,23 @@
 //! `airmotor simulate` and `airmotor info`: one FMU with fmusim / FMPy semantics: defaults
-//! from the DefaultExperiment, inputs from CSV (continuous ones interpolated linearly,
-//! discrete ones held), start values from `NAME=VALUE`, every output recorded by default.
+//! from the DefaultExperiment, inputs from CSV ([`crate::input`]: continuous ones
+//! interpolated linearly, discrete ones and text held, arrays as space-separated elements),
+//! start values from `NAME=VALUE` (arrays as `x=1 2 3`; FMI 3 structural parameters applied in
+//! Configuration Mode), every output recorded by default (an array as one column of
+//! space-separated elements, as FMPy writes it). Co-simulation where the FMU has it, else
+//! model exchange with the runner's solver (`--interface`, `--solver`).
 
-use crate::import::{Fmu, ImportError, Log};
+use crate::import::{Fmu, ImportError, Interface, Log, StepOutcome};
+use crate::input::{InputTable, Series, row_at};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
+use crate::me::{MeStats, SolverOptions};
 use crate::record::CsvSink;
-use crate::scenario::{closest, stimulus};
-use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitError, Value};
+use crate::scenario::closest;
+use crate::unit::{Direction, FmuUnit, Port, Unit, UnitError, UnitOptions, Value, array_elements};
 use model_description::FmiVersion;
+use std::cell::Cell;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 use std::sync::Arc;
 
 /// What `simulate` may be told.
@@ -19,7 +27,7 @@ pub struct SimulateOptions {
     pub start_time: Option<f64>,
     /// Stop time.
     pub stop_time: Option<f64>,
-    /// Communication step.
+    /// Communication step (model exchange: the output interval).
     pub step_size: Option<f64>,
     /// Input CSV.
     pub input_file: Option<PathBuf>,
@@ -29,6 +37,10 @@ pub struct SimulateOptions {
     pub start_values: Vec<String>,
     /// Variables to record.
     pub output_variables: Vec<String>,
+    /// Co-simulation or model exchange (default: co-simulation where the FMU has it).
+    pub interface: Interface,
+    /// The solver for model exchange.
+    pub solver: SolverOptions,
 }
 
 /// Why a simulation failed.
@@ -67,39 +79,116 @@ pub struct Simulated {
     pub file: PathBuf,
     /// Set when the FMU asked to terminate early.
     pub terminated_by: Option<String>,
+    /// The interface used.
+    pub interface: Interface,
+    /// Model exchange: what the solver did.
+    pub me: Option<MeStats>,
 }
 
-/// The port named `name`, or an error with the closest name.
-fn find_port(unit: &dyn Unit, name: &str, what: &str) -> Result<usize, SimulateError> {
-    unit.ports()
-        .iter()
-        .position(|p| p.name == name)
-        .ok_or_else(|| {
-            let hint = closest(name, unit.ports().iter().map(|p| p.name.as_str()))
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
-            SimulateError::Option(format!("{what}: the FMU has no variable `{name}`{hint}"))
-        })
-}
-
-/// The input columns of a CSV header (after `time`).
-fn csv_columns(path: &Path) -> Result<Vec<String>, SimulateError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SimulateError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let header = text.lines().next().unwrap_or_default();
-    let names: Vec<String> = header
-        .split(',')
-        .map(|n| n.trim().trim_matches('"').to_owned())
-        .collect();
-    if names.first().map(String::as_str) != Some("time") {
-        return Err(SimulateError::Option(format!(
-            "{}: line 1: the first column must be `time`",
-            path.display()
-        )));
+/// The ports named `name`: one port, or the elements of an array; an error with the closest
+/// name otherwise.
+fn find_ports(ports: &[Port], name: &str, what: &str) -> Result<Vec<usize>, SimulateError> {
+    if let Some(p) = ports.iter().position(|p| p.name == name) {
+        return Ok(vec![p]);
     }
-    Ok(names[1..].to_vec())
+    let elements = array_elements(ports, name);
+    if !elements.is_empty() {
+        return Ok(elements);
+    }
+    let hint = closest(name, ports.iter().map(|p| p.name.as_str()))
+        .map(|c| format!(" (did you mean `{c}`?)"))
+        .unwrap_or_default();
+    Err(SimulateError::Option(format!(
+        "{what}: the FMU has no variable `{name}`{hint}"
+    )))
+}
+
+/// The values of a cell or start value for `n` ports: one value, or `n` separated by spaces
+/// (or commas, with optional brackets).
+fn split_values(text: &str, n: usize) -> Result<Vec<&str>, String> {
+    if n == 1 {
+        return Ok(vec![text.trim()]);
+    }
+    let inner = text.trim().trim_start_matches('[').trim_end_matches(']');
+    let items: Vec<&str> = inner
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if items.len() != n {
+        return Err(format!(
+            "`{text}` has {} values; the array has {n} elements",
+            items.len()
+        ));
+    }
+    Ok(items)
+}
+
+/// The unit of `simulate`: the FMU, its text inputs from the input file, and where its
+/// model-exchange statistics go at the end.
+struct SimUnit {
+    inner: FmuUnit,
+    /// (port, times, cells): String and Binary inputs, held.
+    texts: Vec<(usize, Rc<Vec<f64>>, Vec<String>)>,
+    stats: Rc<Cell<Option<MeStats>>>,
+}
+
+impl SimUnit {
+    fn apply_texts(&mut self, t: f64) -> Result<(), UnitError> {
+        for (port, times, cells) in &self.texts {
+            let row = row_at(times, t).unwrap_or(0);
+            self.inner.set_texts(&[*port], &[cells[row].as_str()])?;
+        }
+        Ok(())
+    }
+}
+
+impl Unit for SimUnit {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn ports(&self) -> &[Port] {
+        self.inner.ports()
+    }
+    fn feedthrough(&self, output: usize) -> Vec<usize> {
+        self.inner.feedthrough(output)
+    }
+    fn enter_initialization(
+        &mut self,
+        start: f64,
+        stop: Option<f64>,
+        values: &[(usize, Value)],
+    ) -> Result<(), UnitError> {
+        let mut all = values.to_vec();
+        for (port, times, cells) in &self.texts {
+            let row = row_at(times, start).unwrap_or(0);
+            all.push((*port, Value::Text(cells[row].clone())));
+        }
+        self.inner.enter_initialization(start, stop, &all)
+    }
+    fn exit_initialization(&mut self) -> Result<(), UnitError> {
+        self.inner.exit_initialization()
+    }
+    fn set_numbers(&mut self, ports: &[usize], values: &[f64]) -> Result<(), UnitError> {
+        self.inner.set_numbers(ports, values)
+    }
+    fn get_numbers(&mut self, ports: &[usize], out: &mut [f64]) -> Result<(), UnitError> {
+        self.inner.get_numbers(ports, out)
+    }
+    fn get_texts(&mut self, ports: &[usize]) -> Result<Vec<String>, UnitError> {
+        self.inner.get_texts(ports)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, UnitError> {
+        if !self.texts.is_empty() {
+            self.apply_texts(t)?;
+        }
+        let outcome = self.inner.do_step(t, h);
+        self.stats.set(self.inner.me_stats());
+        outcome
+    }
+    fn terminate(&mut self) -> Result<(), UnitError> {
+        self.stats.set(self.inner.me_stats());
+        self.inner.terminate()
+    }
 }
 
 /// Runs one FMU and writes its results.
@@ -108,7 +197,7 @@ pub fn simulate(
     options: &SimulateOptions,
     log: Arc<Log>,
 ) -> Result<Simulated, SimulateError> {
-    let fmu = Fmu::open(path)?;
+    let fmu = Fmu::open_with(path, options.interface)?;
     let de = fmu.description.default_experiment.unwrap_or_default();
     let start = options.start_time.or(de.start_time).unwrap_or(0.0);
     let stop = options.stop_time.or(de.stop_time).unwrap_or(start + 1.0);
@@ -117,98 +206,143 @@ pub fn simulate(
         .or(de.step_size)
         .unwrap_or((stop - start) / 500.0);
     let grid = TimeGrid { start, stop, step };
-    let unit = FmuUnit::new(&fmu, fmu.model_identifier(), log, false)?;
-    let mut units: Vec<Box<dyn Unit>> = vec![Box::new(unit)];
-    let unit = units[0].as_ref();
 
-    let mut values = Vec::new();
+    // Structural parameters come first: they size the arrays, hence the ports.
+    let mut unit_options = UnitOptions {
+        structural: Vec::new(),
+        solver: options.solver,
+    };
+    let mut assignments = Vec::new();
     for text in &options.start_values {
         let (name, value) = text.split_once('=').ok_or_else(|| {
             SimulateError::Option(format!("--start-value {text}: write NAME=VALUE"))
         })?;
-        let p = find_port(unit, name.trim(), "--start-value")?;
-        let port = &unit.ports()[p];
-        let value = value.trim();
-        let parsed = match port.ty {
-            PortType::String => Value::Text(value.to_owned()),
-            PortType::Boolean => match value {
-                "true" | "1" => Value::Number(1.0),
-                "false" | "0" => Value::Number(0.0),
-                _ => {
-                    return Err(SimulateError::Option(format!(
-                        "--start-value {text}: `{name}` is Boolean: write true or false"
-                    )));
-                }
-            },
-            PortType::Float64 | PortType::Int32 => {
-                Value::Number(value.parse::<f64>().map_err(|_| {
+        let (name, value) = (name.trim(), value.trim());
+        match fmu.description.variable(name) {
+            Some(v) if v.structural_parameter => {
+                let n: u64 = value.parse().map_err(|_| {
                     SimulateError::Option(format!(
-                        "--start-value {text}: `{value}` is not a number"
+                        "--start-value {text}: `{name}` is a structural parameter: write a whole number"
                     ))
-                })?)
+                })?;
+                unit_options.structural.push((name.to_owned(), n));
             }
-        };
-        values.push((p, parsed));
+            _ => assignments.push((text, name, value)),
+        }
+    }
+    let inner = FmuUnit::with_options(&fmu, fmu.model_identifier(), log, false, &unit_options)?;
+    let ports = inner.ports().to_vec();
+
+    let mut values = Vec::new();
+    for (text, name, value) in assignments {
+        let targets = find_ports(&ports, name, "--start-value")?;
+        let items = split_values(value, targets.len())
+            .map_err(|e| SimulateError::Option(format!("--start-value {text}: {e}")))?;
+        for (&p, item) in targets.iter().zip(items) {
+            let parsed = ports[p].ty.parse(item).map_err(|e| {
+                SimulateError::Option(format!(
+                    "--start-value {text}: `{}` is {:?}: {e}",
+                    ports[p].name, ports[p].ty
+                ))
+            })?;
+            values.push((p, parsed));
+        }
     }
 
     let mut drives = Vec::new();
+    let mut texts = Vec::new();
     if let Some(file) = &options.input_file {
-        let base = file.parent().map(Path::to_owned).unwrap_or_default();
-        let name_in_base = file
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        for column in csv_columns(file)? {
-            let p = find_port(unit, &column, &format!("{}: column", file.display()))?;
-            let port = &unit.ports()[p];
-            if port.direction != Direction::Input {
-                return Err(SimulateError::Option(format!(
-                    "{}: column `{column}` is not an input of the FMU",
-                    file.display()
-                )));
+        let table = InputTable::read(file).map_err(SimulateError::Option)?;
+        let times = Rc::new(table.times.clone());
+        for column in &table.columns {
+            let what = format!("{}: column", file.display());
+            let targets = find_ports(&ports, &column.name, &what)?;
+            for &p in &targets {
+                if ports[p].direction != Direction::Input {
+                    return Err(SimulateError::Option(format!(
+                        "{}: column `{}` is not an input of the FMU",
+                        file.display(),
+                        column.name
+                    )));
+                }
             }
-            let mut table = toml::Table::new();
-            table.insert("kind".into(), "table".into());
-            table.insert("file".into(), name_in_base.clone().into());
-            table.insert("column".into(), column.clone().into());
-            table.insert(
-                "interpolation".into(),
-                (if port.discrete { "hold" } else { "linear" }).into(),
-            );
-            let spec: stimulus::StimulusSpec =
-                serde::Deserialize::deserialize(toml::Value::Table(table))
-                    .map_err(|e| SimulateError::Option(format!("{}: {e}", file.display())))?;
-            let signal = stimulus::compile(&spec, &base, step)
-                .map_err(|e| SimulateError::Option(format!("{}: {e}", file.display())))?;
-            drives.push(Drive {
-                target: PortRef { unit: 0, port: p },
-                signal: Box::new(move |n, t| signal.at(n, t)),
-            });
+            if !ports[targets[0]].ty.is_numeric() {
+                texts.push((targets[0], times.clone(), column.cells.clone()));
+                for (row, cell) in column.cells.iter().enumerate() {
+                    ports[targets[0]].ty.parse(cell).map_err(|e| {
+                        SimulateError::Option(format!(
+                            "{}: line {}: column `{}`: {e}",
+                            file.display(),
+                            row + 2,
+                            column.name
+                        ))
+                    })?;
+                }
+                continue;
+            }
+            let mut series: Vec<Series> = targets
+                .iter()
+                .map(|&p| Series {
+                    points: Vec::with_capacity(table.times.len()),
+                    hold: ports[p].discrete,
+                })
+                .collect();
+            for (row, cell) in column.cells.iter().enumerate() {
+                let at = |e: String| {
+                    SimulateError::Option(format!(
+                        "{}: line {}: column `{}`: {e}",
+                        file.display(),
+                        row + 2,
+                        column.name
+                    ))
+                };
+                let items = split_values(cell, targets.len()).map_err(at)?;
+                for ((s, &p), item) in series.iter_mut().zip(&targets).zip(items) {
+                    let Value::Number(x) = ports[p].ty.parse(item).map_err(at)? else {
+                        unreachable!("numeric ports parse to numbers")
+                    };
+                    s.points.push((table.times[row], x));
+                }
+            }
+            for (s, &p) in series.into_iter().zip(&targets) {
+                drives.push(Drive {
+                    target: PortRef { unit: 0, port: p },
+                    signal: Box::new(move |_, t| s.at(t)),
+                });
+            }
         }
     }
 
     let record: Vec<usize> = if options.output_variables.is_empty() {
-        (0..unit.ports().len())
-            .filter(|&p| {
-                unit.ports()[p].direction == Direction::Output
-                    && unit.ports()[p].ty != PortType::String
-            })
+        (0..ports.len())
+            .filter(|&p| ports[p].direction == Direction::Output && ports[p].ty.is_numeric())
             .collect()
     } else {
-        options
-            .output_variables
-            .iter()
-            .map(|n| find_port(unit, n, "--output-variable"))
-            .collect::<Result<_, _>>()?
+        let mut list = Vec::new();
+        for n in &options.output_variables {
+            let found = find_ports(&ports, n, "--output-variable")?;
+            if let Some(&p) = found.iter().find(|&&p| !ports[p].ty.is_numeric()) {
+                return Err(SimulateError::Option(format!(
+                    "--output-variable {n}: `{}` is a {:?} variable: only numbers are recorded (as FMPy does)",
+                    ports[p].name, ports[p].ty
+                )));
+            }
+            list.extend(found);
+        }
+        list
     };
-    let names: Vec<String> = record
-        .iter()
-        .map(|&p| unit.ports()[p].name.clone())
-        .collect();
+    let (names, widths) = columns(&ports, &record);
     let refs: Vec<PortRef> = record
         .iter()
         .map(|&port| PortRef { unit: 0, port })
         .collect();
+    let stats = Rc::new(Cell::new(None));
+    let interface = fmu.interface;
+    let mut units: Vec<Box<dyn Unit>> = vec![Box::new(SimUnit {
+        inner,
+        texts,
+        stats: stats.clone(),
+    })];
     let mut plan = Plan::new(&units, &[], drives, &refs, 1, grid, Algorithm::GaussSeidel)?;
     let file = options
         .output_file
@@ -218,16 +352,55 @@ pub fn simulate(
         path: file.clone(),
         source,
     };
-    let mut sink = CsvSink::create(&file, &names, false).map_err(io)?;
+    let mut sink = CsvSink::create_grouped(&file, &names, &widths, false).map_err(io)?;
     let outcome = plan.run(&mut units, &[values], &mut sink);
     sink.commit().map_err(io)?;
     let outcome = outcome?;
+    drop(units);
     Ok(Simulated {
         steps: outcome.steps,
         rows: outcome.rows,
         file,
         terminated_by: outcome.terminated_by,
+        interface,
+        me: stats.get(),
     })
+}
+
+/// The CSV columns of the recorded ports: an array's consecutive elements form one column
+/// named by the array (values separated by spaces), everything else one column each.
+fn columns(ports: &[Port], record: &[usize]) -> (Vec<String>, Vec<usize>) {
+    let base = |p: usize| -> Option<&str> {
+        let name = &ports[p].name;
+        name.ends_with(']')
+            .then(|| name.rfind('[').map(|i| &name[..i]))
+            .flatten()
+            .filter(|b| !array_elements(ports, b).is_empty())
+    };
+    let (mut names, mut widths): (Vec<String>, Vec<usize>) = (Vec::new(), Vec::new());
+    let mut i = 0;
+    while i < record.len() {
+        match base(record[i]) {
+            Some(b) => {
+                let elements = array_elements(ports, b);
+                let n = elements.len();
+                if record.len() - i >= n && record[i..i + n] == elements[..] {
+                    names.push(b.to_owned());
+                    widths.push(n);
+                    i += n;
+                    continue;
+                }
+                names.push(ports[record[i]].name.clone());
+                widths.push(1);
+            }
+            None => {
+                names.push(ports[record[i]].name.clone());
+                widths.push(1);
+            }
+        }
+        i += 1;
+    }
+    (names, widths)
 }
 
 /// The `airmotor info` text: version, capabilities, default experiment, variables.
@@ -239,7 +412,21 @@ pub fn describe(fmu: &Fmu) -> String {
     } else {
         "2.0"
     };
-    let _ = writeln!(s, "{}  (FMI {version} co-simulation)", d.model_name);
+    let interfaces: Vec<&str> = [
+        (d.co_simulation.is_some(), "co-simulation"),
+        (d.model_exchange.is_some(), "model exchange"),
+        (d.scheduled_execution.is_some(), "scheduled execution"),
+    ]
+    .iter()
+    .filter(|(on, _)| *on)
+    .map(|(_, n)| *n)
+    .collect();
+    let _ = writeln!(
+        s,
+        "{}  (FMI {version} {})",
+        d.model_name,
+        interfaces.join(", ")
+    );
     if let Some(text) = &d.description {
         let _ = writeln!(s, "  {text}");
     }

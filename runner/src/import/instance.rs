@@ -2,10 +2,12 @@
 //! status codes into results carrying the FMU's own messages, copies strings as soon as they
 //! are read, and frees itself on drop.
 
+use super::binary::Fmi3Functions;
 use super::log::{Log, LogRecord, Status};
 use super::memory;
-use super::{Api, Fmu, ImportError, Loaded, release_once};
-use fmi_abi::fmi2::{FMI2_CO_SIMULATION, fmi2CallbackFunctions};
+use super::{Api, Fmu, ImportError, Kind, Loaded, release_once};
+use fmi_abi::fmi2::{FMI2_CO_SIMULATION, fmi2CallbackFunctions, fmi2EventInfo};
+use fmi_abi::fmi3::types as t3;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Arc;
 
@@ -24,6 +26,78 @@ pub enum StepOutcome {
         /// Last successful time.
         time: f64,
     },
+}
+
+/// What one pass of a model-exchange event iteration reported.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EventInfo {
+    /// Another pass is needed before leaving Event Mode.
+    pub discrete_states_need_update: bool,
+    /// The FMU asks to end the simulation.
+    pub terminate: bool,
+    /// The nominals of the continuous states changed.
+    pub nominals_changed: bool,
+    /// The continuous states changed (the solver must restart from them).
+    pub values_changed: bool,
+    /// The next time event, if any.
+    pub next_event_time: Option<f64>,
+}
+
+/// The model-exchange array getters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeArray {
+    /// Continuous states.
+    States,
+    /// Their derivatives.
+    Derivatives,
+    /// Event indicators.
+    EventIndicators,
+    /// Nominal values of the states.
+    Nominals,
+}
+
+/// A value type of FMI 3's typed getters and setters.
+pub trait Fmi3Value: Copy + Default + 'static {
+    /// The type's name (`Float32`).
+    const NAME: &'static str;
+    /// The getter's name (`fmi3GetFloat32`).
+    const GET: &'static str;
+    /// The setter's name (`fmi3SetFloat32`).
+    const SET: &'static str;
+    /// The getter of a binary.
+    fn getter(f: &Fmi3Functions) -> t3::fmi3GetTYPE<Self>;
+    /// The setter of a binary.
+    fn setter(f: &Fmi3Functions) -> t3::fmi3SetTYPE<Self>;
+}
+
+macro_rules! fmi3_value {
+    ($($t:ty, $name:literal, $get:ident, $set:ident;)*) => {$(
+        impl Fmi3Value for $t {
+            const NAME: &'static str = $name;
+            const GET: &'static str = concat!("fmi3Get", $name);
+            const SET: &'static str = concat!("fmi3Set", $name);
+            fn getter(f: &Fmi3Functions) -> t3::fmi3GetTYPE<Self> {
+                f.$get
+            }
+            fn setter(f: &Fmi3Functions) -> t3::fmi3SetTYPE<Self> {
+                f.$set
+            }
+        }
+    )*};
+}
+
+fmi3_value! {
+    f32, "Float32", get_float32, set_float32;
+    f64, "Float64", get_float64, set_float64;
+    i8, "Int8", get_int8, set_int8;
+    u8, "UInt8", get_uint8, set_uint8;
+    i16, "Int16", get_int16, set_int16;
+    u16, "UInt16", get_uint16, set_uint16;
+    i32, "Int32", get_int32, set_int32;
+    u32, "UInt32", get_uint32, set_uint32;
+    i64, "Int64", get_int64, set_int64;
+    u64, "UInt64", get_uint64, set_uint64;
+    bool, "Boolean", get_boolean, set_boolean;
 }
 
 /// Where the FMU's log messages go.
@@ -96,6 +170,7 @@ unsafe extern "C" fn sink_fmi3(
 /// A live instance of an FMU.
 pub struct Instance {
     api: Api,
+    kind: Kind,
     handle: *mut c_void,
     sink: Box<Sink>,
     _shim: Box<ShimEnv>,
@@ -149,13 +224,18 @@ impl Instance {
             Api::Fmi3(_) => 0,
         };
         let scope = memory::Scope::enter(memory);
-        let handle = match fmu.api() {
+        let env = (&*sink as *const Sink).cast_mut().cast();
+        let handle = match (fmu.api(), fmu.kind()) {
             // SAFETY: arguments as FMI 2.0 defines them; the callbacks and strings outlive the call
             // (the callbacks and shim for the instance's whole life).
-            Api::Fmi2(f) => unsafe {
+            (Api::Fmi2(f), kind) => unsafe {
                 (f.instantiate)(
                     c_name.as_ptr(),
-                    FMI2_CO_SIMULATION,
+                    if matches!(kind, Kind::Me2(_)) {
+                        0
+                    } else {
+                        FMI2_CO_SIMULATION
+                    },
                     token.as_ptr(),
                     resources.as_ptr(),
                     &*callbacks,
@@ -164,8 +244,20 @@ impl Instance {
                 )
             },
             // SAFETY: arguments as FMI 3.0 defines them; the sink outlives the instance.
-            Api::Fmi3(f) => unsafe {
-                (f.instantiate_co_simulation)(
+            (Api::Fmi3(_), Kind::Me3(m)) => unsafe {
+                (m.instantiate_model_exchange)(
+                    c_name.as_ptr(),
+                    token.as_ptr(),
+                    resources.as_ptr(),
+                    false,
+                    logging_on,
+                    env,
+                    Some(sink_fmi3),
+                )
+            },
+            // SAFETY: arguments as FMI 3.0 defines them; the sink outlives the instance.
+            (Api::Fmi3(_), Kind::Cs3(c)) => unsafe {
+                (c.instantiate_co_simulation)(
                     c_name.as_ptr(),
                     token.as_ptr(),
                     resources.as_ptr(),
@@ -175,18 +267,16 @@ impl Instance {
                     false,
                     std::ptr::null(),
                     0,
-                    (&*sink as *const Sink).cast_mut().cast(),
+                    env,
                     Some(sink_fmi3),
                     None,
                 )
             },
+            (Api::Fmi3(_), _) => std::ptr::null_mut(),
         };
-        let once = fmu
-            .description
-            .co_simulation
-            .as_ref()
-            .is_some_and(|c| c.can_be_instantiated_only_once_per_process);
-        let once_per_process = once.then(|| fmu.model_identifier().to_owned());
+        let once_per_process = fmu
+            .once_per_process()
+            .then(|| fmu.model_identifier().to_owned());
         drop(scope);
         if handle.is_null() {
             if memory != 0 {
@@ -205,6 +295,7 @@ impl Instance {
         }
         Ok(Instance {
             api: fmu.api(),
+            kind: fmu.kind(),
             handle,
             sink,
             _shim: shim,
@@ -480,8 +571,8 @@ impl Instance {
     /// One communication step from `t` by `h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, ImportError> {
         let handle = self.handle;
-        match self.api {
-            Api::Fmi2(f) => {
+        match self.kind {
+            Kind::Cs2(f) => {
                 // SAFETY: a live instance of this library.
                 let status = self.call("fmi2DoStep", || unsafe { (f.do_step)(handle, t, h, 1) })?;
                 if status != Status::Discard {
@@ -500,7 +591,7 @@ impl Instance {
                     StepOutcome::Discarded { time }
                 })
             }
-            Api::Fmi3(f) => {
+            Kind::Cs3(f) => {
                 let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);
                 // SAFETY: a live instance; the output pointers are our locals.
                 let status = self.call("fmi3DoStep", || unsafe {
@@ -521,7 +612,297 @@ impl Instance {
                     _ => StepOutcome::Completed,
                 })
             }
+            Kind::Me2(_) | Kind::Me3(_) => Err(ImportError::Usage(
+                "doStep on a model-exchange instance: the runner's solver steps it".into(),
+            )),
         }
+    }
+
+    /// Reads FMI 3 variables of type `T` (all elements of arrays, in order) into `out`.
+    pub fn get3<T: Fmi3Value>(&mut self, vrs: &[u32], out: &mut [T]) -> Result<(), ImportError> {
+        let h = self.handle;
+        let Api::Fmi3(f) = self.api else {
+            return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
+        };
+        let get = T::getter(&f);
+        // SAFETY: arrays of nvr value references and out.len() values.
+        self.call(T::GET, || unsafe {
+            get(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        })
+        .map(|_| ())
+    }
+
+    /// Writes FMI 3 variables of type `T` (all elements of arrays, in order).
+    pub fn set3<T: Fmi3Value>(&mut self, vrs: &[u32], values: &[T]) -> Result<(), ImportError> {
+        let h = self.handle;
+        let Api::Fmi3(f) = self.api else {
+            return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
+        };
+        let set = T::setter(&f);
+        // SAFETY: arrays of nvr value references and values.len() values.
+        self.call(T::SET, || unsafe {
+            set(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
+        })
+        .map(|_| ())
+    }
+
+    /// Reads FMI 3 Binary variables, copied at once.
+    pub fn get_binary(&mut self, vrs: &[u32]) -> Result<Vec<Vec<u8>>, ImportError> {
+        let h = self.handle;
+        let Api::Fmi3(f) = self.api else {
+            return Err(ImportError::Usage("Binary is an FMI 3 type".into()));
+        };
+        let mut sizes = vec![0usize; vrs.len()];
+        let mut ptrs = vec![std::ptr::null::<u8>(); vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        self.call("fmi3GetBinary", || unsafe {
+            (f.get_binary)(
+                h,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_mut_ptr(),
+                ptrs.as_mut_ptr(),
+                ptrs.len(),
+            )
+        })?;
+        Ok(ptrs
+            .iter()
+            .zip(&sizes)
+            .map(|(&p, &n)| {
+                if p.is_null() || n == 0 {
+                    Vec::new()
+                } else {
+                    // SAFETY: the FMU returned n bytes at p, valid until its next call: now.
+                    unsafe { std::slice::from_raw_parts(p, n) }.to_vec()
+                }
+            })
+            .collect())
+    }
+
+    /// Writes FMI 3 Binary variables.
+    pub fn set_binary(&mut self, vrs: &[u32], values: &[&[u8]]) -> Result<(), ImportError> {
+        let h = self.handle;
+        let Api::Fmi3(f) = self.api else {
+            return Err(ImportError::Usage("Binary is an FMI 3 type".into()));
+        };
+        let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
+        let ptrs: Vec<*const u8> = values.iter().map(|v| v.as_ptr()).collect();
+        // SAFETY: arrays of nvr elements; the bytes live through the call.
+        self.call("fmi3SetBinary", || unsafe {
+            (f.set_binary)(
+                h,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_ptr(),
+                ptrs.as_ptr(),
+                ptrs.len(),
+            )
+        })
+        .map(|_| ())
+    }
+
+    /// FMI 3: enters Configuration Mode (structural parameters may be set), or leaves it.
+    pub fn configuration_mode(&mut self, enter: bool) -> Result<(), ImportError> {
+        let h = self.handle;
+        let Api::Fmi3(f) = self.api else {
+            return Err(ImportError::Usage(
+                "Configuration Mode is an FMI 3 state".into(),
+            ));
+        };
+        if enter {
+            // SAFETY: a live instance of this library.
+            self.call("fmi3EnterConfigurationMode", || unsafe {
+                (f.enter_configuration_mode)(h)
+            })
+        } else {
+            // SAFETY: a live instance of this library.
+            self.call("fmi3ExitConfigurationMode", || unsafe {
+                (f.exit_configuration_mode)(h)
+            })
+        }
+        .map(|_| ())
+    }
+
+    /// Whether the instance is for model exchange.
+    pub fn is_model_exchange(&self) -> bool {
+        matches!(self.kind, Kind::Me2(_) | Kind::Me3(_))
+    }
+
+    fn not_me(&self) -> ImportError {
+        ImportError::Usage("a model-exchange call on a co-simulation instance".into())
+    }
+
+    /// ME: enters Event Mode.
+    pub fn enter_event_mode(&mut self) -> Result<(), ImportError> {
+        let h = self.handle;
+        match (self.api, self.kind) {
+            (_, Kind::Me2(m)) => {
+                // SAFETY: a live instance of this library.
+                self.call("fmi2EnterEventMode", || unsafe { (m.enter_event_mode)(h) })
+            }
+            (Api::Fmi3(f), Kind::Me3(_)) => {
+                // SAFETY: a live instance of this library.
+                self.call("fmi3EnterEventMode", || unsafe { (f.enter_event_mode)(h) })
+            }
+            _ => Err(self.not_me()),
+        }
+        .map(|_| ())
+    }
+
+    /// ME: one pass of the event iteration (fmi2NewDiscreteStates / fmi3UpdateDiscreteStates).
+    pub fn update_discrete_states(&mut self) -> Result<EventInfo, ImportError> {
+        let h = self.handle;
+        match (self.api, self.kind) {
+            (_, Kind::Me2(m)) => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 0,
+                    terminateSimulation: 0,
+                    nominalsOfContinuousStatesChanged: 0,
+                    valuesOfContinuousStatesChanged: 0,
+                    nextEventTimeDefined: 0,
+                    nextEventTime: 0.0,
+                };
+                // SAFETY: a live instance; `info` is ours.
+                self.call("fmi2NewDiscreteStates", || unsafe {
+                    (m.new_discrete_states)(h, &mut info)
+                })?;
+                Ok(EventInfo {
+                    discrete_states_need_update: info.newDiscreteStatesNeeded != 0,
+                    terminate: info.terminateSimulation != 0,
+                    nominals_changed: info.nominalsOfContinuousStatesChanged != 0,
+                    values_changed: info.valuesOfContinuousStatesChanged != 0,
+                    next_event_time: (info.nextEventTimeDefined != 0).then_some(info.nextEventTime),
+                })
+            }
+            (Api::Fmi3(f), Kind::Me3(_)) => {
+                let (mut update, mut terminate, mut nominals, mut values, mut defined, mut next) =
+                    (false, false, false, false, false, 0.0);
+                // SAFETY: a live instance; the outputs are our locals.
+                self.call("fmi3UpdateDiscreteStates", || unsafe {
+                    (f.update_discrete_states)(
+                        h,
+                        &mut update,
+                        &mut terminate,
+                        &mut nominals,
+                        &mut values,
+                        &mut defined,
+                        &mut next,
+                    )
+                })?;
+                Ok(EventInfo {
+                    discrete_states_need_update: update,
+                    terminate,
+                    nominals_changed: nominals,
+                    values_changed: values,
+                    next_event_time: defined.then_some(next),
+                })
+            }
+            _ => Err(self.not_me()),
+        }
+    }
+
+    /// ME: enters Continuous-Time Mode.
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), ImportError> {
+        let h = self.handle;
+        match self.kind {
+            // SAFETY: a live instance of this library.
+            Kind::Me2(m) => self.call("fmi2EnterContinuousTimeMode", || unsafe {
+                (m.enter_continuous_time_mode)(h)
+            }),
+            // SAFETY: a live instance of this library.
+            Kind::Me3(m) => self.call("fmi3EnterContinuousTimeMode", || unsafe {
+                (m.enter_continuous_time_mode)(h)
+            }),
+            _ => Err(self.not_me()),
+        }
+        .map(|_| ())
+    }
+
+    /// ME: tells the FMU an integrator step was accepted; `(enter event mode, terminate)`.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), ImportError> {
+        let h = self.handle;
+        match self.kind {
+            Kind::Me2(m) => {
+                let (mut event, mut terminate) = (0 as c_int, 0 as c_int);
+                // SAFETY: a live instance; the outputs are our locals.
+                self.call("fmi2CompletedIntegratorStep", || unsafe {
+                    (m.completed_integrator_step)(h, 1, &mut event, &mut terminate)
+                })?;
+                Ok((event != 0, terminate != 0))
+            }
+            Kind::Me3(m) => {
+                let (mut event, mut terminate) = (false, false);
+                // SAFETY: a live instance; the outputs are our locals.
+                self.call("fmi3CompletedIntegratorStep", || unsafe {
+                    (m.completed_integrator_step)(h, true, &mut event, &mut terminate)
+                })?;
+                Ok((event, terminate))
+            }
+            _ => Err(self.not_me()),
+        }
+    }
+
+    /// ME: sets the time.
+    pub fn set_time(&mut self, t: f64) -> Result<(), ImportError> {
+        let h = self.handle;
+        match self.kind {
+            // SAFETY: a live instance of this library.
+            Kind::Me2(m) => self.call("fmi2SetTime", || unsafe { (m.set_time)(h, t) }),
+            // SAFETY: a live instance of this library.
+            Kind::Me3(m) => self.call("fmi3SetTime", || unsafe { (m.set_time)(h, t) }),
+            _ => Err(self.not_me()),
+        }
+        .map(|_| ())
+    }
+
+    /// ME: sets the continuous states.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ImportError> {
+        let h = self.handle;
+        match self.kind {
+            // SAFETY: an array of nx values.
+            Kind::Me2(m) => self.call("fmi2SetContinuousStates", || unsafe {
+                (m.set_continuous_states)(h, x.as_ptr(), x.len())
+            }),
+            // SAFETY: an array of nx values.
+            Kind::Me3(m) => self.call("fmi3SetContinuousStates", || unsafe {
+                (m.set_continuous_states)(h, x.as_ptr(), x.len())
+            }),
+            _ => Err(self.not_me()),
+        }
+        .map(|_| ())
+    }
+
+    /// ME: one of the array getters (states, derivatives, event indicators, nominals).
+    pub fn get_me_array(&mut self, which: MeArray, out: &mut [f64]) -> Result<(), ImportError> {
+        let h = self.handle;
+        let (name, f) = match (self.kind, which) {
+            (Kind::Me2(m), MeArray::States) => ("fmi2GetContinuousStates", m.get_continuous_states),
+            (Kind::Me2(m), MeArray::Derivatives) => ("fmi2GetDerivatives", m.get_derivatives),
+            (Kind::Me2(m), MeArray::EventIndicators) => {
+                ("fmi2GetEventIndicators", m.get_event_indicators)
+            }
+            (Kind::Me2(m), MeArray::Nominals) => (
+                "fmi2GetNominalsOfContinuousStates",
+                m.get_nominals_of_continuous_states,
+            ),
+            (Kind::Me3(m), MeArray::States) => ("fmi3GetContinuousStates", m.get_continuous_states),
+            (Kind::Me3(m), MeArray::Derivatives) => (
+                "fmi3GetContinuousStateDerivatives",
+                m.get_continuous_state_derivatives,
+            ),
+            (Kind::Me3(m), MeArray::EventIndicators) => {
+                ("fmi3GetEventIndicators", m.get_event_indicators)
+            }
+            (Kind::Me3(m), MeArray::Nominals) => (
+                "fmi3GetNominalsOfContinuousStates",
+                m.get_nominals_of_continuous_states,
+            ),
+            _ => return Err(self.not_me()),
+        };
+        // SAFETY: FMI 2's and FMI 3's array getters have the same C signature (instance,
+        // double*, size_t); `out` holds out.len() values.
+        self.call(name, || unsafe { f(h, out.as_mut_ptr(), out.len()) })
+            .map(|_| ())
     }
 
     /// Ends the run (the instance is freed on drop).

@@ -1,17 +1,22 @@
-//! Import of any FMI 2.0 / 3.0 co-simulation FMU: safe unpacking ([`archive`]), the parsed
-//! `modelDescription.xml`, the binary with every symbol resolved up front ([`binary`]), and a
-//! typed, safe instance wrapper ([`instance`]) whose log goes to a shared [`Log`].
+//! Import of any FMI 2.0 / 3.0 FMU, co-simulation or model exchange: safe unpacking
+//! ([`archive`]), the parsed `modelDescription.xml`, the binary with every symbol of the
+//! chosen interface resolved up front ([`binary`]), and a typed, safe instance wrapper
+//! ([`instance`]) whose log goes to a shared [`Log`].
 
 pub mod archive;
 pub mod binary;
 pub mod instance;
+mod layered;
 mod log;
 pub mod memory;
 
-pub use instance::{Instance, StepOutcome};
+pub use instance::{EventInfo, Fmi3Value, Instance, MeArray, StepOutcome};
 pub use log::{Log, LogRecord, Status};
 
-use binary::{Fmi2Functions, Fmi3Functions};
+use binary::{
+    Fmi2CsFunctions, Fmi2Functions, Fmi2MeFunctions, Fmi3CsFunctions, Fmi3Functions,
+    Fmi3MeFunctions,
+};
 use libloading::Library;
 use model_description::{FmiVersion, ModelDescription, read_model_description};
 use std::collections::HashSet;
@@ -46,26 +51,32 @@ pub enum ImportError {
         message: String,
     },
     /// No binary for this platform.
-    #[error("the FMU has no binary for this platform: expected {expected} ({present})")]
+    #[error("{path}: the FMU has no binary for this platform: expected {expected} ({present})", path = .path.display())]
     NoBinary {
+        /// The `.fmu`.
+        path: PathBuf,
         /// The path that was looked for.
         expected: String,
         /// What the binaries folder holds.
         present: String,
     },
     /// The binary could not be loaded.
-    #[error("{path}: cannot load the binary: {message}", path = .path.display())]
+    #[error("{path}: {entry}: cannot load the binary: {message}", path = .path.display())]
     Load {
-        /// The binary.
+        /// The `.fmu`.
         path: PathBuf,
+        /// The binary's path inside the archive.
+        entry: String,
         /// The loader's message.
         message: String,
     },
     /// The binary lacks a function of the standard.
-    #[error("{path}: the binary does not export {symbol}, which FMI requires", path = .path.display())]
+    #[error("{path}: {entry} does not export {symbol}, which FMI requires", path = .path.display())]
     MissingSymbol {
-        /// The binary.
+        /// The `.fmu`.
         path: PathBuf,
+        /// The binary's path inside the archive.
+        entry: String,
         /// The missing function.
         symbol: &'static str,
     },
@@ -96,7 +107,32 @@ struct Loaded {
 /// Model identifiers of FMUs that may be instantiated only once per process and are.
 static ONCE_PER_PROCESS: Mutex<Option<HashSet<String>>> = Mutex::new(None);
 
-/// An imported co-simulation FMU, ready to instantiate.
+/// Which interface of an FMU to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Interface {
+    /// Co-simulation where the FMU has it, else model exchange.
+    #[default]
+    Auto,
+    /// Co-simulation.
+    Cs,
+    /// Model exchange (the runner integrates the FMU with its own solver).
+    Me,
+}
+
+impl std::str::FromStr for Interface {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Interface, String> {
+        match s {
+            "auto" => Ok(Interface::Auto),
+            "cs" => Ok(Interface::Cs),
+            "me" => Ok(Interface::Me),
+            other => Err(format!("interface `{other}`: use cs, me or auto")),
+        }
+    }
+}
+
+/// An imported FMU, ready to instantiate through one interface.
 pub struct Fmu {
     /// The parsed model description.
     pub description: ModelDescription,
@@ -104,20 +140,39 @@ pub struct Fmu {
     pub path: PathBuf,
     /// The folder the archive was unpacked into (resources live below it).
     pub root: PathBuf,
+    /// The interface in use (never `Auto`).
+    pub interface: Interface,
+    model_identifier: String,
     loaded: Arc<Loaded>,
     api: Api,
+    kind: Kind,
 }
 
-/// The resolved functions of the FMU's FMI version.
+/// The resolved functions common to the FMU's FMI version.
 #[derive(Clone, Copy)]
 pub(crate) enum Api {
     Fmi2(Fmi2Functions),
     Fmi3(Fmi3Functions),
 }
 
+/// The resolved functions of the interface in use.
+#[derive(Clone, Copy)]
+pub(crate) enum Kind {
+    Cs2(Fmi2CsFunctions),
+    Me2(Fmi2MeFunctions),
+    Cs3(Fmi3CsFunctions),
+    Me3(Fmi3MeFunctions),
+}
+
 impl Fmu {
-    /// Unpacks, parses and loads the FMU at `path`.
+    /// Unpacks, parses and loads the FMU at `path` for co-simulation where it has it, else
+    /// model exchange.
     pub fn open(path: &Path) -> Result<Fmu, ImportError> {
+        Fmu::open_with(path, Interface::Auto)
+    }
+
+    /// Unpacks, parses and loads the FMU at `path` for `interface`.
+    pub fn open_with(path: &Path, interface: Interface) -> Result<Fmu, ImportError> {
         let dir = archive::unpack(path)?;
         let xml_path = dir.path().join("modelDescription.xml");
         let xml =
@@ -130,45 +185,107 @@ impl Fmu {
                 path: path.to_owned(),
                 message: e.to_string(),
             })?;
-        let Some(cs) = &description.co_simulation else {
-            return Err(ImportError::Unsupported {
-                path: path.to_owned(),
-                message: "the FMU has no CoSimulation interface (Model Exchange import is not supported yet)".into(),
-            });
+        let unsupported = |message: String| ImportError::Unsupported {
+            path: path.to_owned(),
+            message,
         };
+        let cs = description
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.clone());
+        let me = description.model_exchange.clone();
+        let (interface, model_identifier) = match (interface, cs, me) {
+            (Interface::Auto | Interface::Cs, Some(id), _) => (Interface::Cs, id),
+            (Interface::Auto | Interface::Me, _, Some(id)) => (Interface::Me, id),
+            (Interface::Cs, None, Some(_)) => {
+                return Err(unsupported(
+                    "the FMU has no CoSimulation interface, only ModelExchange (use --interface me, or interface = \"me\")".into(),
+                ));
+            }
+            (Interface::Me, Some(_), None) => {
+                return Err(unsupported(
+                    "the FMU has no ModelExchange interface, only CoSimulation (use --interface cs)".into(),
+                ));
+            }
+            _ => {
+                let what = if description.scheduled_execution.is_some() {
+                    "only ScheduledExecution, which the runner does not support (it needs a scheduler activating model partitions by clock)"
+                } else {
+                    "neither CoSimulation nor ModelExchange"
+                };
+                return Err(unsupported(format!("the FMU has {what}")));
+            }
+        };
+        layered::refuse_unsupported(dir.path(), &description, interface).map_err(unsupported)?;
         let fmi3 = description.fmi_version == FmiVersion::Fmi3;
-        let binary = binary::find(dir.path(), &cs.model_identifier, fmi3)?;
+        let binary = binary::find(dir.path(), &model_identifier, fmi3).map_err(|e| match e {
+            ImportError::NoBinary {
+                expected, present, ..
+            } => ImportError::NoBinary {
+                path: path.to_owned(),
+                expected,
+                present,
+            },
+            other => other,
+        })?;
+        let entry = format!(
+            "binaries/{}/{model_identifier}.so",
+            binary::platform_folder(fmi3)
+        );
         // SAFETY: loading a shared library runs its initialisers; an FMU's binary is code the
         // user asked to run, and it stays loaded while any instance of it lives.
         let library = unsafe { Library::new(&binary) }.map_err(|e| ImportError::Load {
-            path: binary.clone(),
-            message: e.to_string(),
+            path: path.to_owned(),
+            entry: entry.clone(),
+            // The loader names the unpacked file: name the archive's entry instead.
+            message: e
+                .to_string()
+                .replace(&binary.to_string_lossy().into_owned(), &entry),
         })?;
-        let api = if fmi3 {
-            Api::Fmi3(Fmi3Functions::load(&library, &binary)?)
+        let (api, kind) = if fmi3 {
+            let api = Api::Fmi3(Fmi3Functions::load(&library, path, &entry)?);
+            let kind = match interface {
+                Interface::Me => Kind::Me3(Fmi3MeFunctions::load(&library, path, &entry)?),
+                _ => Kind::Cs3(Fmi3CsFunctions::load(&library, path, &entry)?),
+            };
+            (api, kind)
         } else {
-            Api::Fmi2(Fmi2Functions::load(&library, &binary)?)
+            let api = Api::Fmi2(Fmi2Functions::load(&library, path, &entry)?);
+            let kind = match interface {
+                Interface::Me => Kind::Me2(Fmi2MeFunctions::load(&library, path, &entry)?),
+                _ => Kind::Cs2(Fmi2CsFunctions::load(&library, path, &entry)?),
+            };
+            (api, kind)
         };
         let root = dir.path().to_owned();
         Ok(Fmu {
             description,
             path: path.to_owned(),
             root,
+            interface,
+            model_identifier,
             loaded: Arc::new(Loaded {
                 _library: library,
                 _dir: dir,
             }),
             api,
+            kind,
         })
     }
 
-    /// The FMU's model identifier for co-simulation.
+    /// The model identifier of the interface in use.
     pub fn model_identifier(&self) -> &str {
-        self.description
-            .co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.as_str())
-            .unwrap_or("")
+        &self.model_identifier
+    }
+
+    /// Whether only one instance per process is allowed (CS: its flag; ME: FMI 2's / 3's).
+    fn once_per_process(&self) -> bool {
+        self.interface == Interface::Cs
+            && self
+                .description
+                .co_simulation
+                .as_ref()
+                .is_some_and(|c| c.can_be_instantiated_only_once_per_process)
     }
 
     /// A new instance named `name`, logging into `log`.
@@ -178,12 +295,7 @@ impl Fmu {
         log: Arc<Log>,
         logging_on: bool,
     ) -> Result<Instance, ImportError> {
-        let once = self
-            .description
-            .co_simulation
-            .as_ref()
-            .is_some_and(|c| c.can_be_instantiated_only_once_per_process);
-        if once {
+        if self.once_per_process() {
             let mut guard = ONCE_PER_PROCESS.lock().unwrap_or_else(|p| p.into_inner());
             let set = guard.get_or_insert_with(HashSet::new);
             if !set.insert(self.model_identifier().to_owned()) {
@@ -198,6 +310,10 @@ impl Fmu {
 
     pub(crate) fn api(&self) -> Api {
         self.api
+    }
+
+    pub(crate) fn kind(&self) -> Kind {
+        self.kind
     }
 
     /// The resource location: FMI 2 a `file://` URI, FMI 3 a path with a trailing slash.

@@ -4,9 +4,11 @@
 
 pub mod stimulus;
 
-use crate::import::{Fmu, Log};
+use crate::import::{Fmu, Interface, Log};
 use crate::master::{Algorithm, Connection, Drive, PortRef, TimeGrid};
-use crate::unit::{Direction, FmuUnit, PortType, Unit, Value};
+use crate::me::SolverOptions;
+use crate::solver::SolverKind;
+use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitOptions, Value, array_elements};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -40,6 +42,15 @@ pub struct ExperimentSpec {
     /// `gauss-seidel` (default) or `jacobi`.
     #[serde(default)]
     pub algorithm: Algorithm,
+    /// Model-exchange units: `dopri5` (default), `bdf2` or `euler`.
+    #[serde(default)]
+    pub solver: SolverKind,
+    /// Model-exchange units: relative tolerance (default: the FMU's, else 1e-5).
+    #[serde(default)]
+    pub relative_tolerance: Option<f64>,
+    /// Model-exchange units: largest solver step, s (Euler's fixed step; default: `step`).
+    #[serde(default)]
+    pub max_step: Option<f64>,
 }
 
 /// A `[[unit]]` table.
@@ -50,6 +61,9 @@ pub struct UnitSpec {
     pub name: Spanned<String>,
     /// The `.fmu`, relative to the scenario file.
     pub fmu: Spanned<String>,
+    /// `cs`, `me` or `auto` (default: co-simulation where the FMU has it).
+    #[serde(default)]
+    pub interface: Interface,
     /// Parameter values, by variable name.
     #[serde(default)]
     pub parameters: Values,
@@ -301,16 +315,21 @@ impl<'a> Loader<'a> {
         }
     }
 
-    /// A start value from TOML, checked against the variable's type.
+    /// A start value from TOML, checked against the variable's type: one port, or an array
+    /// variable given as a TOML array of its elements (row-major).
     fn start_value(
         &self,
         unit: &dyn Unit,
         name: &str,
         value: &toml::Value,
         span: std::ops::Range<usize>,
-    ) -> Result<(usize, Value), ScenarioError> {
+    ) -> Result<Vec<(usize, Value)>, ScenarioError> {
         let ports = unit.ports();
-        let Some(index) = ports.iter().position(|p| p.name == name) else {
+        let targets: Vec<usize> = match ports.iter().position(|p| p.name == name) {
+            Some(i) => vec![i],
+            None => array_elements(ports, name),
+        };
+        if targets.is_empty() {
             let hint = closest(name, ports.iter().map(|p| p.name.as_str()))
                 .map(|c| format!(" (did you mean `{c}`?)"))
                 .unwrap_or_default();
@@ -318,8 +337,8 @@ impl<'a> Loader<'a> {
                 span,
                 format!("unit `{}` has no variable `{name}`{hint}", unit.name()),
             ));
-        };
-        let port = &ports[index];
+        }
+        let port = &ports[targets[0]];
         if !matches!(port.direction, Direction::Parameter | Direction::Input) {
             return Err(self.error(
                 span,
@@ -331,28 +350,52 @@ impl<'a> Loader<'a> {
                 .to_lowercase(),
             ));
         }
-        let converted = match (port.ty, value) {
-            (PortType::Float64, toml::Value::Float(x)) => Value::Number(*x),
-            (PortType::Float64, toml::Value::Integer(i)) => Value::Number(*i as f64),
-            (PortType::Int32, toml::Value::Integer(i)) if i32::try_from(*i).is_ok() => {
-                Value::Number(*i as f64)
-            }
-            (PortType::Boolean, toml::Value::Boolean(b)) => {
-                Value::Number(if *b { 1.0 } else { 0.0 })
-            }
-            (PortType::String, toml::Value::String(s)) => Value::Text(s.clone()),
-            (ty, v) => {
+        let items: Vec<&toml::Value> = match (targets.len(), value) {
+            (1, v) => vec![v],
+            (n, toml::Value::Array(a)) if a.len() == n => a.iter().collect(),
+            (n, v) => {
                 return Err(self.error(
                     span,
                     format!(
-                        "`{}.{name}` is {ty:?}; {} is not a {ty:?} value",
-                        unit.name(),
-                        v
+                        "`{}.{name}` is an array of {n} elements: give them as a list, not {v}",
+                        unit.name()
                     ),
                 ));
             }
         };
-        Ok((index, converted))
+        let mut out = Vec::new();
+        for (&p, item) in targets.iter().zip(items) {
+            let ty = ports[p].ty;
+            let converted = match (ty, item) {
+                (PortType::String | PortType::Binary, toml::Value::String(s)) => {
+                    ty.parse(s).map_err(|e| self.error(span.clone(), e))?
+                }
+                (PortType::Boolean, toml::Value::Boolean(b)) => {
+                    Value::Number(if *b { 1.0 } else { 0.0 })
+                }
+                (PortType::Float32 | PortType::Float64, toml::Value::Float(x)) => Value::Number(
+                    ty.check_number(*x)
+                        .map_err(|e| self.error(span.clone(), e))?,
+                ),
+                (t, toml::Value::Integer(i)) if t.is_numeric() && t != PortType::Boolean => {
+                    Value::Number(ty.check_number(*i as f64).map_err(|e| {
+                        self.error(span.clone(), format!("`{}.{name}`: {e}", unit.name()))
+                    })?)
+                }
+                (ty, v) => {
+                    return Err(self.error(
+                        span,
+                        format!(
+                            "`{}.{name}` is {ty:?}; {} is not a {ty:?} value",
+                            unit.name(),
+                            v
+                        ),
+                    ));
+                }
+            };
+            out.push((p, converted));
+        }
+        Ok(out)
     }
 
     /// Imports the units and resolves everything; errors come before anything runs.
@@ -395,16 +438,51 @@ impl<'a> Loader<'a> {
                 ));
             }
             let path = base.join(u.fmu.get_ref());
-            let fmu = Fmu::open(&path).map_err(|err| {
+            let fmu = Fmu::open_with(&path, u.interface).map_err(|err| {
                 self.error(
                     u.fmu.span(),
                     format!("fmu = \"{}\": {err}", u.fmu.get_ref()),
                 )
             })?;
+            // Structural parameters size the arrays: they are set when the unit is created.
+            let mut structural = Vec::new();
+            for table in [&u.parameters, &u.start] {
+                for (name, value) in table {
+                    if fmu
+                        .description
+                        .variable(name.get_ref())
+                        .is_some_and(|v| v.structural_parameter)
+                    {
+                        let n = value
+                            .get_ref()
+                            .as_integer()
+                            .and_then(|n| u64::try_from(n).ok())
+                            .ok_or_else(|| {
+                                self.error(
+                                    name.span(),
+                                    format!(
+                                        "`{}` is a structural parameter: give a whole number >= 0",
+                                        name.get_ref()
+                                    ),
+                                )
+                            })?;
+                        structural.push((name.get_ref().clone(), n));
+                    }
+                }
+            }
+            let options = UnitOptions {
+                structural,
+                solver: SolverOptions {
+                    solver: e.solver,
+                    relative_tolerance: e.relative_tolerance,
+                    max_step: e.max_step,
+                },
+            };
             let unit =
-                FmuUnit::new(&fmu, u.name.get_ref(), log.clone(), logging_on).map_err(|err| {
-                    self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
-                })?;
+                FmuUnit::with_options(&fmu, u.name.get_ref(), log.clone(), logging_on, &options)
+                    .map_err(|err| {
+                        self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
+                    })?;
             units.push(Box::new(unit));
             fmus.push(fmu);
         }
@@ -413,7 +491,14 @@ impl<'a> Loader<'a> {
             let mut values = Vec::new();
             for table in [&unit_spec.parameters, &unit_spec.start] {
                 for (name, value) in table {
-                    values.push(self.start_value(
+                    if fmus[u]
+                        .description
+                        .variable(name.get_ref())
+                        .is_some_and(|v| v.structural_parameter)
+                    {
+                        continue; // set when the unit was created
+                    }
+                    values.extend(self.start_value(
                         units[u].as_ref(),
                         name.get_ref(),
                         value.get_ref(),
@@ -513,7 +598,7 @@ impl<'a> Loader<'a> {
         if spec.record.variables.is_empty() {
             for (u, unit) in units.iter().enumerate() {
                 for (p, port) in unit.ports().iter().enumerate() {
-                    if port.direction == Direction::Output && port.ty != PortType::String {
+                    if port.direction == Direction::Output && port.ty.is_numeric() {
                         record.push((
                             format!("{}.{}", unit.name(), port.name),
                             PortRef { unit: u, port: p },
