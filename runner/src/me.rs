@@ -184,6 +184,11 @@ impl MeDriver {
             .reset(&mut FmuRhs { instance }, self.t, &x)
             .map_err(solver_error)?;
         self.solver = Some(solver);
+        // The solver probed other points: leave the FMU at the current one.
+        instance.set_time(self.t)?;
+        if self.nx > 0 {
+            instance.set_continuous_states(&self.x)?;
+        }
         Ok(())
     }
 
@@ -315,7 +320,7 @@ impl MeDriver {
         }
         while !reached(self.t, t1) {
             let target = match self.next_time_event {
-                Some(te) if te <= t1 || reached(te, t1) => te.max(self.t),
+                Some(te) if te <= t1 || reached(t1, te) => te.max(self.t),
                 _ => t1,
             };
             let t_start = self.t;

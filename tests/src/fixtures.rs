@@ -138,50 +138,146 @@ pub const OVERSIZED_ENTRY_SIZE: u64 = 200 * 1024 * 1024;
 /// The name of the entry of [`Malformed::OversizedEntry`].
 pub const OVERSIZED_ENTRY_NAME: &str = "resources/zeros.bin";
 
+/// A C test FMU: its fixture name, model identifier, FMI version, XML and library.
+struct CFmu {
+    name: &'static str,
+    model: &'static str,
+    fmi3: bool,
+    xml: &'static str,
+    library: &'static str,
+}
+
+/// Every C test FMU (the libraries are built by `build.rs`).
+const C_FMUS: &[CFmu] = &[
+    CFmu {
+        name: "Counter",
+        model: "Counter",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Counter/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_COUNTER"),
+    },
+    CFmu {
+        name: "Integrator",
+        model: "Integrator",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Integrator/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_INTEGRATOR"),
+    },
+    CFmu {
+        name: "Trivial",
+        model: "Trivial",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Trivial/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_TRIVIAL"),
+    },
+    CFmu {
+        name: "Allocator",
+        model: "Allocator",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Allocator/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_ALLOCATOR"),
+    },
+    CFmu {
+        name: "Feedthrough",
+        model: "Feedthrough",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Feedthrough/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_FEEDTHROUGH"),
+    },
+    CFmu {
+        name: "Matrix",
+        model: "Matrix",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Matrix/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_MATRIX"),
+    },
+    CFmu {
+        name: "fmi2/BouncingBall",
+        model: "BouncingBall",
+        fmi3: false,
+        xml: include_str!("../c_fmus/BouncingBall/fmi2/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_BOUNCINGBALL2"),
+    },
+    CFmu {
+        name: "fmi3/BouncingBall",
+        model: "BouncingBall",
+        fmi3: true,
+        xml: include_str!("../c_fmus/BouncingBall/fmi3/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_BOUNCINGBALL3"),
+    },
+    CFmu {
+        name: "fmi2/VanDerPol",
+        model: "VanDerPol",
+        fmi3: false,
+        xml: include_str!("../c_fmus/VanDerPol/fmi2/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_VANDERPOL2"),
+    },
+    CFmu {
+        name: "fmi3/VanDerPol",
+        model: "VanDerPol",
+        fmi3: true,
+        xml: include_str!("../c_fmus/VanDerPol/fmi3/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_VANDERPOL3"),
+    },
+    CFmu {
+        name: "fmi2/Stair",
+        model: "Stair",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Stair/fmi2/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_STAIR2"),
+    },
+    CFmu {
+        name: "fmi3/Stair",
+        model: "Stair",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Stair/fmi3/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_STAIR3"),
+    },
+    CFmu {
+        name: "fmi2/Dahlquist",
+        model: "Dahlquist",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Dahlquist/fmi2/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_DAHLQUIST2"),
+    },
+    CFmu {
+        name: "fmi3/Dahlquist",
+        model: "Dahlquist",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Dahlquist/fmi3/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_DAHLQUIST3"),
+    },
+];
+
+/// The names [`c_fmu`] takes.
+pub fn c_fmu_names() -> Vec<&'static str> {
+    C_FMUS.iter().map(|f| f.name).collect()
+}
+
+fn c_fmu_entry(name: &str) -> &'static CFmu {
+    C_FMUS
+        .iter()
+        .find(|f| f.name == name)
+        .unwrap_or_else(|| panic!("no C test FMU {name:?} (there are {:?})", c_fmu_names()))
+}
+
 const COUNTER_XML: &str = include_str!("../c_fmus/Counter/modelDescription.xml");
-const INTEGRATOR_XML: &str = include_str!("../c_fmus/Integrator/modelDescription.xml");
-const TRIVIAL_XML: &str = include_str!("../c_fmus/Trivial/modelDescription.xml");
-const ALLOCATOR_XML: &str = include_str!("../c_fmus/Allocator/modelDescription.xml");
 
 /// The platform folder and library path inside the archive of a C FMU.
 fn binary_entry(name: &str) -> String {
-    match name {
-        "Counter" => "binaries/linux64/Counter.so".to_owned(),
-        "Integrator" => "binaries/x86_64-linux/Integrator.so".to_owned(),
-        "Trivial" => "binaries/linux64/Trivial.so".to_owned(),
-        "Allocator" => "binaries/linux64/Allocator.so".to_owned(),
-        other => {
-            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
-        }
-    }
+    let f = c_fmu_entry(name);
+    let folder = if f.fmi3 { "x86_64-linux" } else { "linux64" };
+    format!("binaries/{folder}/{}.so", f.model)
 }
 
-/// The modelDescription.xml of a C test FMU ("Counter", "Integrator" or "Trivial"), as
-/// packaged.
+/// The modelDescription.xml of a C test FMU (see [`c_fmu_names`]), as packaged.
 pub fn model_description(name: &str) -> &'static str {
-    match name {
-        "Counter" => COUNTER_XML,
-        "Integrator" => INTEGRATOR_XML,
-        "Trivial" => TRIVIAL_XML,
-        "Allocator" => ALLOCATOR_XML,
-        other => {
-            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
-        }
-    }
+    c_fmu_entry(name).xml
 }
 
-/// The shared library that `build.rs` compiled for a C test FMU ("Counter", "Integrator" or
-/// "Trivial").
+/// The shared library that `build.rs` compiled for a C test FMU (see [`c_fmu_names`]).
 pub fn c_fmu_library(name: &str) -> PathBuf {
-    PathBuf::from(match name {
-        "Counter" => env!("AIRMOTOR_C_FMU_COUNTER"),
-        "Integrator" => env!("AIRMOTOR_C_FMU_INTEGRATOR"),
-        "Trivial" => env!("AIRMOTOR_C_FMU_TRIVIAL"),
-        "Allocator" => env!("AIRMOTOR_C_FMU_ALLOCATOR"),
-        other => {
-            panic!("no C test FMU {other:?} (there are Counter, Integrator, Trivial and Allocator)")
-        }
-    })
+    PathBuf::from(c_fmu_entry(name).library)
 }
 
 /// The Counter library built with `-DOMIT_FMI2_GET_STRING_STATUS`: no `fmi2GetStringStatus`.
@@ -287,10 +383,10 @@ fn valid_entries(name: &str) -> Vec<Entry> {
     ]
 }
 
-/// A valid `.fmu` of a C test FMU, "Counter" (FMI 2.0, `binaries/linux64/Counter.so`),
-/// "Integrator" (FMI 3.0, `binaries/x86_64-linux/Integrator.so`) or "Trivial" (FMI 2.0,
-/// `binaries/linux64/Trivial.so`), with just its modelDescription.xml and binary. The file is
-/// named `<name>.fmu`.
+/// A valid `.fmu` of a C test FMU (see [`c_fmu_names`]: "Counter" is FMI 2.0 with
+/// `binaries/linux64/Counter.so`, "fmi3/BouncingBall" FMI 3.0 with
+/// `binaries/x86_64-linux/BouncingBall.so`), with just its modelDescription.xml and binary.
+/// The file is `valid/<name>.fmu` under the fixture folder, so it is named after its model.
 pub fn c_fmu(name: &str) -> PathBuf {
     let path = fixture_dir().join("valid").join(format!("{name}.fmu"));
     once(path, || zip_bytes(&valid_entries(name)))

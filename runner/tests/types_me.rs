@@ -1,0 +1,349 @@
+//! The importer on the C test FMUs that cover every FMI 3 type, arrays sized by structural
+//! parameters, and model exchange (state, time and step events, terminate) in both FMI
+//! versions; model-exchange results against their known solutions.
+
+use airmotor_runner::import::{Fmu, Interface, Log};
+use airmotor_runner::me::SolverOptions;
+use airmotor_runner::simulate::{SimulateOptions, Simulated, simulate};
+use airmotor_runner::solver::SolverKind;
+use fmu_host::fixtures;
+use std::path::Path;
+use std::sync::Arc;
+
+/// The header and the rows as text cells (array columns keep their spaces).
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("results");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(|s| s.trim_matches('"').to_owned())
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect();
+    (header, rows)
+}
+
+fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
+    let i = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+    rows.iter().map(|r| r[i].parse().expect("number")).collect()
+}
+
+fn run(name: &str, options: SimulateOptions) -> (Simulated, Vec<String>, Vec<Vec<String>>) {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("out.csv");
+    let options = SimulateOptions {
+        output_file: Some(out.clone()),
+        ..options
+    };
+    let log = Arc::new(Log::new(false));
+    let done = simulate(&fixtures::c_fmu(name), &options, log.clone())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(
+        log.records()
+            .iter()
+            .all(|r| r.status < airmotor_runner::import::Status::Error),
+        "{name}: errors logged: {:?}",
+        log.records()
+    );
+    let (header, rows) = csv(&out);
+    (done, header, rows)
+}
+
+#[test]
+fn every_c_test_fmu_opens_through_each_interface_it_has() {
+    for name in fixtures::c_fmu_names() {
+        let path = fixtures::c_fmu(name);
+        let fmu = Fmu::open(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let d = &fmu.description;
+        if d.model_exchange.is_some() {
+            Fmu::open_with(&path, Interface::Me).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        if d.co_simulation.is_none() {
+            let refused = Fmu::open_with(&path, Interface::Cs).err().expect("no CS");
+            assert!(
+                refused.to_string().contains("no CoSimulation interface"),
+                "{refused}"
+            );
+        }
+    }
+}
+
+#[test]
+fn feedthrough_passes_every_fmi3_type_from_an_input_file() {
+    let dir = tempfile::tempdir().expect("dir");
+    let input = dir.path().join("in.csv");
+    std::fs::write(
+        &input,
+        "time,Float32_continuous_input,Float64_continuous_input,Float64_discrete_input,Int8_input,\
+UInt8_input,Int16_input,UInt16_input,Int32_input,UInt32_input,Int64_input,UInt64_input,\
+Boolean_input,String_input,Binary_input,Enumeration_input,Float64_array_input\n\
+0,0.5,1,2,-128,255,-32768,65535,-2147483648,4294967295,-9007199254740992,9007199254740992,true,\"a, b\",00ff,1,1 2 3\n\
+1,1.5,3,4,127,0,32767,0,2147483647,0,9007199254740992,0,false,xyz,deadbeef,2,4 5 6\n",
+    )
+    .expect("input");
+    let (done, header, rows) = run(
+        "Feedthrough",
+        SimulateOptions {
+            input_file: Some(input),
+            start_values: vec!["Float64_fixed_parameter=7".into()],
+            ..Default::default()
+        },
+    );
+    assert_eq!(done.rows, 21);
+    // Every numeric output is recorded; the array is one column.
+    assert!(
+        header.contains(&"Float64_array_output".to_owned()),
+        "{header:?}"
+    );
+    assert!(!header.contains(&"String_output".to_owned()));
+    let at = |row: usize, name: &str| {
+        let i = header.iter().position(|h| h == name).expect(name);
+        rows[row][i].clone()
+    };
+    // The row at t = 0.6 shows the inputs set at t = 0.5 (the step's start, as FMPy records
+    // co-simulation): continuous inputs interpolated, discrete held.
+    assert_eq!(at(6, "Float32_continuous_output"), "1");
+    assert_eq!(at(6, "Float64_continuous_output"), "2");
+    assert_eq!(at(6, "Float64_discrete_output"), "2");
+    assert_eq!(at(6, "Int8_output"), "-128");
+    assert_eq!(at(6, "UInt32_output"), "4294967295");
+    assert_eq!(at(6, "Int64_output"), "-9007199254740992");
+    assert_eq!(at(6, "Boolean_output"), "1");
+    assert_eq!(at(6, "Enumeration_output"), "1");
+    assert_eq!(at(6, "Float64_array_output"), "2.5 3.5 4.5");
+    assert_eq!(at(6, "Float64_fixed_output"), "7");
+    assert_eq!(at(20, "Int16_output"), "32767");
+    assert_eq!(at(20, "Enumeration_output"), "2");
+    assert_eq!(at(20, "Float64_array_output"), "4 5 6");
+
+    // Strings and binaries arrive as written (read back through the instance).
+    let fmu = Fmu::open(&fixtures::c_fmu("Feedthrough")).expect("open");
+    let mut unit =
+        airmotor_runner::unit::FmuUnit::new(&fmu, "ft", Arc::new(Log::new(false)), false)
+            .expect("unit");
+    use airmotor_runner::unit::Unit;
+    let find = |u: &airmotor_runner::unit::FmuUnit, n: &str| {
+        u.ports().iter().position(|p| p.name == n).expect(n)
+    };
+    let (s_in, s_out, b_in, b_out) = (
+        find(&unit, "String_input"),
+        find(&unit, "String_output"),
+        find(&unit, "Binary_input"),
+        find(&unit, "Binary_output"),
+    );
+    unit.enter_initialization(0.0, None, &[]).expect("init");
+    unit.set_texts(&[s_in, b_in], &["a, b", "00ff7f"])
+        .expect("texts");
+    assert_eq!(
+        unit.get_texts(&[s_out, b_out]).expect("texts"),
+        ["a, b", "00ff7f"]
+    );
+}
+
+#[test]
+fn bad_values_name_the_variable_and_the_type() {
+    let dir = tempfile::tempdir().expect("dir");
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, "time,UInt8_input\n0,256\n").expect("input");
+    let error = simulate(
+        &fixtures::c_fmu("Feedthrough"),
+        &SimulateOptions {
+            input_file: Some(input.clone()),
+            output_file: Some(dir.path().join("o.csv")),
+            ..Default::default()
+        },
+        Arc::new(Log::new(false)),
+    )
+    .expect_err("out of range");
+    let text = error.to_string();
+    assert!(text.contains("line 2") && text.contains("UInt8"), "{text}");
+    std::fs::write(&input, "time,Float64_array_input\n0,1 2\n").expect("input");
+    let error = simulate(
+        &fixtures::c_fmu("Feedthrough"),
+        &SimulateOptions {
+            input_file: Some(input),
+            output_file: Some(dir.path().join("o.csv")),
+            ..Default::default()
+        },
+        Arc::new(Log::new(false)),
+    )
+    .expect_err("two of three");
+    assert!(error.to_string().contains("3 elements"), "{error}");
+}
+
+#[test]
+fn structural_parameters_size_the_arrays() {
+    let dir = tempfile::tempdir().expect("dir");
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, "time,u\n0,1 2 3\n").expect("input");
+    let (_, header, rows) = run(
+        "Matrix",
+        SimulateOptions {
+            input_file: Some(input),
+            ..Default::default()
+        },
+    );
+    assert_eq!(header, ["time", "y"]);
+    // A = [1 2 3; 4 5 6], u = (1, 2, 3)
+    assert_eq!(rows[0][1], "14 32");
+    let input = dir.path().join("in2.csv");
+    std::fs::write(&input, "time,u[2]\n0,1\n").expect("input");
+    let (_, header, rows) = run(
+        "Matrix",
+        SimulateOptions {
+            input_file: Some(input),
+            start_values: vec!["m=3".into(), "n=2".into(), "A=1 0 0 1 2 2".into()],
+            ..Default::default()
+        },
+    );
+    assert_eq!(header, ["time", "y"]);
+    // A = [1 0; 0 1; 2 2], u = (0, 1)
+    assert_eq!(rows[3][1], "0 1 2");
+}
+
+fn me(solver: SolverKind, rtol: Option<f64>, max_step: Option<f64>) -> SimulateOptions {
+    SimulateOptions {
+        interface: Interface::Me,
+        solver: SolverOptions {
+            solver,
+            relative_tolerance: rtol,
+            max_step,
+        },
+        ..Default::default()
+    }
+}
+
+/// The bouncing ball's height after the bounces, from the closed form.
+fn ball_height(t: f64) -> f64 {
+    let (g, e) = (9.81, 0.7);
+    let mut t0 = 0.0;
+    let (mut h0, mut v0) = (1.0f64, 0.0f64);
+    loop {
+        // Time to the ground from (h0, v0): h0 + v0 s - g s^2 / 2 = 0.
+        let s = (v0 + (v0 * v0 + 2.0 * g * h0).sqrt()) / g;
+        if t <= t0 + s {
+            let s = t - t0;
+            return h0 + v0 * s - 0.5 * g * s * s;
+        }
+        let v_impact = v0 - g * s;
+        t0 += s;
+        h0 = 0.0;
+        v0 = -e * v_impact;
+        if v0 < 0.1 {
+            return 0.0;
+        }
+    }
+}
+
+#[test]
+fn model_exchange_bouncing_ball_locates_its_state_events() {
+    for name in ["fmi2/BouncingBall", "fmi3/BouncingBall"] {
+        let (done, header, rows) = run(name, me(SolverKind::Dopri5, Some(1e-8), None));
+        let me = done.me.expect("model exchange");
+        assert!(me.state_events >= 8, "{name}: {me:?}");
+        let t = column(&header, &rows, "time");
+        let h = column(&header, &rows, "h");
+        let worst = t
+            .iter()
+            .zip(&h)
+            .map(|(&t, &h)| (h - ball_height(t)).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-5, "{name}: |h - closed form| up to {worst}");
+        assert!(
+            h.iter().all(|&h| h >= -1e-9),
+            "{name}: the ball went through the floor"
+        );
+    }
+}
+
+#[test]
+fn model_exchange_solvers_agree_on_van_der_pol_and_dahlquist() {
+    let x0 = |options| {
+        let (_, header, rows) = run("fmi3/VanDerPol", options);
+        column(&header, &rows, "x0")
+    };
+    let dopri = x0(me(SolverKind::Dopri5, Some(1e-9), None));
+    let bdf = x0(me(SolverKind::Bdf2, Some(1e-7), None));
+    let euler = x0(me(SolverKind::Euler, None, Some(1e-4)));
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(gap(&dopri, &bdf) < 1e-3, "BDF2: {}", gap(&dopri, &bdf));
+    assert!(
+        gap(&dopri, &euler) < 5e-3,
+        "Euler h = 1e-4: {}",
+        gap(&dopri, &euler)
+    );
+    // FMI 2 and FMI 3 builds of the same model integrate identically.
+    let (_, header, rows) = run("fmi2/VanDerPol", me(SolverKind::Dopri5, Some(1e-9), None));
+    assert_eq!(column(&header, &rows, "x0"), dopri);
+
+    for name in ["fmi2/Dahlquist", "fmi3/Dahlquist"] {
+        let (_, header, rows) = run(name, me(SolverKind::Dopri5, Some(1e-10), None));
+        let t = column(&header, &rows, "time");
+        let x = column(&header, &rows, "x");
+        for (t, x) in t.iter().zip(&x) {
+            assert!((x - (-t).exp()).abs() < 1e-8, "{name}: x({t}) = {x}");
+        }
+        // Co-simulation: the FMU's own Euler with step 0.1, exactly (1 - 0.1)^n.
+        let (_, header, rows) = run(name, SimulateOptions::default());
+        let x = column(&header, &rows, "x");
+        assert!((x[10] - 0.9f64.powi(10)).abs() < 1e-12, "{name}: {}", x[10]);
+    }
+}
+
+#[test]
+fn model_exchange_time_events_step_events_and_terminate() {
+    for name in ["fmi2/Stair", "fmi3/Stair"] {
+        for start in [vec![], vec!["step_events=true".to_owned()]] {
+            let (done, header, rows) = run(
+                name,
+                SimulateOptions {
+                    start_values: start.clone(),
+                    ..me(SolverKind::Dopri5, None, None)
+                },
+            );
+            let t = column(&header, &rows, "time");
+            let c = column(&header, &rows, "counter");
+            for (t, c) in t.iter().zip(&c) {
+                // Recorded after the event at each whole second.
+                assert_eq!(*c, 1.0 + (t + 1e-9).floor(), "{name} {start:?}: t = {t}");
+            }
+            let me = done.me.expect("me");
+            if start.is_empty() {
+                assert_eq!((me.time_events, me.step_events), (10, 0), "{me:?}");
+            } else {
+                assert_eq!(me.time_events, 0, "{me:?}");
+                assert!(me.step_events >= 9, "{me:?}");
+            }
+        }
+        let (done, _, rows) = run(
+            name,
+            SimulateOptions {
+                start_values: vec!["stop_count=4".into()],
+                ..me(SolverKind::Euler, None, None)
+            },
+        );
+        assert!(
+            done.terminated_by
+                .as_deref()
+                .is_some_and(|t| t.contains("t = 3")),
+            "{:?}",
+            done.terminated_by
+        );
+        assert_eq!(
+            rows.last().expect("rows")[0],
+            "3",
+            "the terminal row is recorded"
+        );
+    }
+}

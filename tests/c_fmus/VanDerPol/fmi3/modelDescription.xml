@@ -1,0 +1,41 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="3.0"
+  modelName="VanDerPol"
+  instantiationToken="{2f4e6a8c-1b3d-4f5e-8a7c-9b0d1e2f3a4c}"
+  description="The Van der Pol oscillator (model exchange): a C test FMU for importers"
+  generationTool="airmotor tests/c_fmus (hand-written C on the harness)"
+  variableNamingConvention="structured">
+
+  <ModelExchange
+    modelIdentifier="VanDerPol"
+    needsCompletedIntegratorStep="true"
+    canGetAndSetFMUState="false"
+    canSerializeFMUState="false"/>
+
+  <LogCategories>
+    <Category name="logEvents" description="Events"/>
+    <Category name="logStatusError" description="Errors"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.1"/>
+
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
+    <Float64 name="x0" valueReference="1" causality="output" variability="continuous" initial="exact" start="2"/>
+    <Float64 name="der(x0)" valueReference="2" causality="local" variability="continuous" initial="calculated" derivative="1"/>
+    <Float64 name="x1" valueReference="3" causality="output" variability="continuous" initial="exact" start="0"/>
+    <Float64 name="der(x1)" valueReference="4" causality="local" variability="continuous" initial="calculated" derivative="3"/>
+    <Float64 name="mu" valueReference="5" causality="parameter" variability="fixed" start="1"/>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Output valueReference="1" dependencies="1"/>
+    <Output valueReference="3" dependencies="3"/>
+    <ContinuousStateDerivative valueReference="2" dependencies="3"/>
+    <ContinuousStateDerivative valueReference="4" dependencies="1 3"/>
+    <InitialUnknown valueReference="2" dependencies="3"/>
+    <InitialUnknown valueReference="4" dependencies="1 3 5"/>
+  </ModelStructure>
+
+</fmiModelDescription>
