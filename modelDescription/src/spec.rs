@@ -83,6 +83,9 @@ pub struct Variable {
     pub max: Option<f64>,
     /// For outputs: the value references of the inputs it depends on directly (empty: none).
     pub dependencies: Vec<u32>,
+    /// For initial unknowns: the value references of the inputs and parameters its value at
+    /// the end of initialisation depends on (empty: none).
+    pub initial_dependencies: Vec<u32>,
 }
 
 impl Variable {
@@ -101,6 +104,7 @@ impl Variable {
             min: None,
             max: None,
             dependencies: Vec::new(),
+            initial_dependencies: Vec::new(),
         }
     }
 
@@ -335,6 +339,25 @@ impl ModelSpec {
     }
 
     /// The value reference of the variable with this name.
+    /// Declares what the initial unknown `output` depends on at the end of initialisation
+    /// (inputs and parameters by name). Panics on an unknown name: specs are built once, from
+    /// constant tables, and the models' tests build every spec.
+    pub fn depends_at_start(mut self, output: &str, knowns: &[&str]) -> ModelSpec {
+        let vrs: Vec<u32> = knowns
+            .iter()
+            .map(|k| {
+                self.value_reference(k)
+                    .unwrap_or_else(|| panic!("{}: no variable `{k}`", self.model_identifier))
+            })
+            .collect();
+        let o = self
+            .value_reference(output)
+            .unwrap_or_else(|| panic!("{}: no variable `{output}`", self.model_identifier));
+        self.variables[o as usize].initial_dependencies = vrs;
+        self
+    }
+
+    /// The value reference of the variable named `name`.
     pub fn value_reference(&self, name: &str) -> Option<u32> {
         self.variables
             .iter()

@@ -247,7 +247,12 @@ fn fmi2(spec: &ModelSpec) -> String {
     if !initial.is_empty() {
         x.push_str("    <InitialUnknowns>\n");
         for v in initial {
-            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", index(v.value_reference));
+            let deps = list(v.initial_dependencies.iter().map(|&d| index(d)));
+            let _ = writeln!(
+                x,
+                "      <Unknown index=\"{}\" dependencies=\"{deps}\"/>",
+                index(v.value_reference)
+            );
         }
         x.push_str("    </InitialUnknowns>\n");
     }
@@ -304,9 +309,10 @@ fn fmi3(spec: &ModelSpec) -> String {
         );
     }
     for v in spec.variables.iter().filter(|v| is_initial_unknown(v)) {
+        let deps = list(v.initial_dependencies.iter().map(u32::to_string));
         let _ = writeln!(
             x,
-            "    <InitialUnknown valueReference=\"{}\"/>",
+            "    <InitialUnknown valueReference=\"{}\" dependencies=\"{deps}\"/>",
             v.value_reference
         );
     }
@@ -355,7 +361,7 @@ mod tests {
         assert!(two.contains("<Unknown index=\"3\" dependencies=\"\"/>"));
         let three = write_model_description(&spec, FmiVersion::Fmi3);
         assert!(three.contains("<Output valueReference=\"2\" dependencies=\"\"/>"));
-        assert!(three.contains("<InitialUnknown valueReference=\"2\"/>"));
+        assert!(three.contains("<InitialUnknown valueReference=\"2\" dependencies=\"\"/>"));
         assert!(three.contains(&spec.token()));
     }
 }

@@ -74,6 +74,9 @@ fn build_spec() -> ModelSpec {
         experiment,
         log_categories(),
     )
+    // At rest the ADC reads its offset (inside its range, which validation checks); every
+    // other output is zero.
+    .depends_at_start("adc_speed", &["adc_offset"])
 }
 
 impl Model for AirMotor {

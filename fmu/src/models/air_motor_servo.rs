@@ -75,6 +75,9 @@ fn build_spec() -> ModelSpec {
         experiment,
         log_categories(),
     )
+    // At rest the ADC reads its offset (inside its range, which validation checks); every
+    // other output is constant.
+    .depends_at_start("adc_speed", &["plant.adc_offset"])
 }
 
 impl Model for AirMotorServo {

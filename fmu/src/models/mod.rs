@@ -51,3 +51,86 @@ pub fn spec_of(model_identifier: &str) -> Option<&'static ModelSpec> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod dependencies {
+    //! The declared dependencies against the models' behaviour: perturb each parameter and
+    //! input, see which outputs move.
+    use super::*;
+    use model_description::Causality;
+    use std::collections::BTreeSet;
+
+    /// The values of every variable after building the model at rest from `values`.
+    fn at_rest<M: Model>(values: &[f64]) -> Option<Vec<f64>> {
+        let model = M::new(values).ok()?;
+        let mut out = values.to_vec();
+        model.write_outputs(&mut out);
+        Some(out)
+    }
+
+    /// Values of variable `i` to try: scaled up and down, far and near, and away from zero.
+    fn perturbed(x: f64) -> [f64; 7] {
+        let x0 = if x == 0.0 { 0.3 } else { x };
+        [x0 * 1.1, x0 * 0.9, x0 * 2.0, x0 * 0.5, x0 * 0.1, x0 * 10.0, -x0]
+    }
+
+    fn check<M: Model>() {
+        let spec = M::spec();
+        let start: Vec<f64> = spec.variables.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let base = at_rest::<M>(&start).expect("the model builds from its start values");
+        for out in spec.variables.iter().filter(|v| v.causality == Causality::Output) {
+            let o = out.value_reference as usize;
+            let declared: BTreeSet<u32> = out.initial_dependencies.iter().copied().collect();
+            let mut moved = BTreeSet::new();
+            for known in spec
+                .variables
+                .iter()
+                .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+            {
+                let k = known.value_reference as usize;
+                for x in perturbed(start[k]) {
+                    let mut values = start.clone();
+                    values[k] = x;
+                    if at_rest::<M>(&values).is_some_and(|v| v[o] != base[o]) {
+                        moved.insert(known.value_reference);
+                    }
+                }
+            }
+            let name = |vrs: &BTreeSet<u32>| -> Vec<&str> {
+                vrs.iter().map(|&v| spec.variables[v as usize].name.as_str()).collect()
+            };
+            assert_eq!(
+                name(&declared),
+                name(&moved),
+                "{}.{}: declared initial dependencies vs those that move it",
+                spec.model_identifier,
+                out.name
+            );
+            // No output reads an input within the instant: inputs changed without a step leave
+            // every output as it was (so the Outputs' dependencies are empty).
+            assert!(out.dependencies.is_empty());
+        }
+        let mut model = M::new(&start).expect("builds");
+        let mut values = start.clone();
+        for k in 0..50 {
+            model.step(&values, model.internal_step(), Some(k));
+        }
+        model.write_outputs(&mut values);
+        let before = values.clone();
+        for input in spec.variables.iter().filter(|v| v.causality == Causality::Input) {
+            values[input.value_reference as usize] += 123.0;
+        }
+        model.write_outputs(&mut values);
+        for out in spec.variables.iter().filter(|v| v.causality == Causality::Output) {
+            let o = out.value_reference as usize;
+            assert_eq!(values[o], before[o], "{}: direct feedthrough", out.name);
+        }
+    }
+
+    #[test]
+    fn declared_dependencies_match_what_moves_the_outputs() {
+        check::<AirMotor>();
+        check::<SpeedController>();
+        check::<AirMotorServo>();
+    }
+}

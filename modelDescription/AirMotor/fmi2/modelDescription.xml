@@ -283,12 +283,12 @@
       <Unknown index="10" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies="48"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

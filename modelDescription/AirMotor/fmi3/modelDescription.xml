@@ -124,11 +124,11 @@
     <Output valueReference="7" dependencies=""/>
     <Output valueReference="8" dependencies=""/>
     <Output valueReference="9" dependencies=""/>
-    <InitialUnknown valueReference="4"/>
-    <InitialUnknown valueReference="5"/>
-    <InitialUnknown valueReference="6"/>
-    <InitialUnknown valueReference="7"/>
-    <InitialUnknown valueReference="8"/>
-    <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="4" dependencies=""/>
+    <InitialUnknown valueReference="5" dependencies="47"/>
+    <InitialUnknown valueReference="6" dependencies=""/>
+    <InitialUnknown valueReference="7" dependencies=""/>
+    <InitialUnknown valueReference="8" dependencies=""/>
+    <InitialUnknown valueReference="9" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -446,11 +446,11 @@
       <Unknown index="8" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies="47"/>
+      <Unknown index="8" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

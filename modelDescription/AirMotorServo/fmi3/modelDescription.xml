@@ -167,10 +167,10 @@
     <Output valueReference="5" dependencies=""/>
     <Output valueReference="6" dependencies=""/>
     <Output valueReference="7" dependencies=""/>
-    <InitialUnknown valueReference="3"/>
-    <InitialUnknown valueReference="4"/>
-    <InitialUnknown valueReference="5"/>
-    <InitialUnknown valueReference="6"/>
-    <InitialUnknown valueReference="7"/>
+    <InitialUnknown valueReference="3" dependencies=""/>
+    <InitialUnknown valueReference="4" dependencies=""/>
+    <InitialUnknown valueReference="5" dependencies=""/>
+    <InitialUnknown valueReference="6" dependencies="46"/>
+    <InitialUnknown valueReference="7" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -223,8 +223,8 @@
       <Unknown index="5" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

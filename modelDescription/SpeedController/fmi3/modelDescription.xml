@@ -82,7 +82,7 @@
   <ModelStructure>
     <Output valueReference="3" dependencies=""/>
     <Output valueReference="4" dependencies=""/>
-    <InitialUnknown valueReference="3"/>
-    <InitialUnknown valueReference="4"/>
+    <InitialUnknown valueReference="3" dependencies=""/>
+    <InitialUnknown valueReference="4" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>
