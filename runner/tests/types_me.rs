@@ -347,3 +347,182 @@ fn model_exchange_time_events_step_events_and_terminate() {
         );
     }
 }
+
+/// A copy of a C test FMU with its modelDescription.xml edited and extra entries.
+fn variant(
+    dir: &Path,
+    name: &str,
+    edit: impl Fn(&str) -> String,
+    extra: &[(&str, &[u8])],
+) -> std::path::PathBuf {
+    let file = std::fs::File::open(fixtures::c_fmu(name)).expect("fmu");
+    let mut zip = zip::ZipArchive::new(file).expect("zip");
+    let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).expect("entry");
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut entry, &mut bytes).expect("read");
+        let entry_name = entry.name().expect("name").into_owned();
+        if entry_name == "modelDescription.xml" {
+            bytes = edit(std::str::from_utf8(&bytes).expect("utf8")).into_bytes();
+        }
+        entries.push((entry_name, bytes));
+    }
+    let model = name.rsplit('/').next().expect("name");
+    let path = dir.join(format!("{model}.fmu"));
+    let mut all: Vec<(&str, &[u8])> = entries
+        .iter()
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
+    all.extend_from_slice(extra);
+    fixtures::write_zip(&path, &all);
+    path
+}
+
+/// `airmotor simulate ARGS`: exit code, stderr, and how long it took.
+fn cli(args: &[&str]) -> (i32, String, std::time::Duration) {
+    let started = std::time::Instant::now();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_airmotor"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        started.elapsed(),
+    )
+}
+
+#[test]
+fn what_is_not_supported_is_refused_at_once_with_what_is_missing() {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("o.csv");
+    let out = out.to_str().expect("utf8");
+    let cases: Vec<(std::path::PathBuf, Vec<&str>, &str)> = vec![
+        (
+            fixtures::c_fmu("fmi3/BouncingBall"),
+            vec!["--interface", "cs"],
+            "no CoSimulation interface, only ModelExchange",
+        ),
+        (
+            variant(
+                dir.path(),
+                "Integrator",
+                |x| x.replace("<CoSimulation", "<ScheduledExecution"),
+                &[],
+            ),
+            vec![],
+            "only ScheduledExecution",
+        ),
+        (
+            variant(
+                dir.path(),
+                "fmi3/VanDerPol",
+                |x| x.to_owned(),
+                &[(
+                    "extra/org.fmi-standard.fmi-ls-dae/fmi-ls-manifest.xml",
+                    b"<fmiLayeredStandardManifest/>",
+                )],
+            ),
+            vec![],
+            "needs a DAE solver",
+        ),
+    ];
+    for (path, extra, needle) in cases {
+        let mut args = vec![
+            "simulate",
+            path.to_str().expect("utf8"),
+            "--output-file",
+            out,
+        ];
+        args.extend(extra);
+        let (code, stderr, took) = cli(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{stderr}` lacks `{needle}`"
+        );
+        assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+        assert!(took.as_secs_f64() < 1.0, "{args:?} took {took:?}");
+    }
+    // A missing symbol names the archive and the entry, never the folder it was unpacked to.
+    let path = fixtures::malformed(fixtures::Malformed::MissingSymbol);
+    let (code, stderr, _) = cli(&[
+        "simulate",
+        path.to_str().expect("utf8"),
+        "--output-file",
+        out,
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains(
+            "Counter.fmu: binaries/linux64/Counter.so does not export fmi2GetStringStatus"
+        ),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("airmotor-fmu-"), "{stderr}");
+}
+
+#[test]
+fn a_model_exchange_unit_connects_to_co_simulation_units_in_a_scenario() {
+    // Dahlquist by model exchange feeds the Feedthrough's array input element-wise; the
+    // Feedthrough passes it on.
+    let dir = tempfile::tempdir().expect("dir");
+    let me_fmu = fixtures::c_fmu("fmi3/Dahlquist");
+    let cs_fmu = fixtures::c_fmu("Feedthrough");
+    std::fs::write(
+        dir.path().join("mixed.toml"),
+        format!(
+            r#"description = "model exchange feeding co-simulation"
+
+[experiment]
+stop = 2.0
+step = 0.1
+solver = "dopri5"
+relative_tolerance = 1e-9
+
+[[unit]]
+name = "ode"
+fmu = "{}"
+interface = "me"
+
+[[unit]]
+name = "ft"
+fmu = "{}"
+start = {{ Float64_array_input = [5.0, 6.0, 7.0] }}
+
+[[connection]]
+from = "ode.x"
+to = "ft.Float64_array_input[2]"
+
+[record]
+variables = ["ode.x", "ft.Float64_array_output[1]", "ft.Float64_array_output[2]"]
+"#,
+            me_fmu.display(),
+            cs_fmu.display()
+        ),
+    )
+    .expect("scenario");
+    let out = dir.path().join("out");
+    let finished = airmotor_runner::run::run_scenario(
+        &dir.path().join("mixed.toml"),
+        &out,
+        Arc::new(Log::new(false)),
+    )
+    .unwrap_or_else(|e| panic!("{e:#}"));
+    assert_eq!(finished.summary.outcome.rows, 21);
+    let (header, rows) = csv(&out.join(&finished.summary.results));
+    let x = column(&header, &rows, "ode.x");
+    let passed = column(&header, &rows, "ft.Float64_array_output[2]");
+    let held = column(&header, &rows, "ft.Float64_array_output[1]");
+    for k in 0..x.len() {
+        let t = 0.1 * k as f64;
+        assert!((x[k] - (-t).exp()).abs() < 1e-7, "x({t}) = {}", x[k]);
+        assert_eq!(held[k], 5.0, "the other elements keep their start values");
+        if k > 0 {
+            // Gauss-Seidel: the ODE steps first, the Feedthrough gets x at the step's end... or
+            // its start, by the order; either way one of the two.
+            assert!(passed[k] == x[k] || passed[k] == x[k - 1], "k = {k}");
+        }
+    }
+}

@@ -71,14 +71,30 @@ mod dependencies {
     /// Values of variable `i` to try: scaled up and down, far and near, and away from zero.
     fn perturbed(x: f64) -> [f64; 7] {
         let x0 = if x == 0.0 { 0.3 } else { x };
-        [x0 * 1.1, x0 * 0.9, x0 * 2.0, x0 * 0.5, x0 * 0.1, x0 * 10.0, -x0]
+        [
+            x0 * 1.1,
+            x0 * 0.9,
+            x0 * 2.0,
+            x0 * 0.5,
+            x0 * 0.1,
+            x0 * 10.0,
+            -x0,
+        ]
     }
 
     fn check<M: Model>() {
         let spec = M::spec();
-        let start: Vec<f64> = spec.variables.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let start: Vec<f64> = spec
+            .variables
+            .iter()
+            .map(|v| v.start.unwrap_or(0.0))
+            .collect();
         let base = at_rest::<M>(&start).expect("the model builds from its start values");
-        for out in spec.variables.iter().filter(|v| v.causality == Causality::Output) {
+        for out in spec
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+        {
             let o = out.value_reference as usize;
             let declared: BTreeSet<u32> = out.initial_dependencies.iter().copied().collect();
             let mut moved = BTreeSet::new();
@@ -97,7 +113,9 @@ mod dependencies {
                 }
             }
             let name = |vrs: &BTreeSet<u32>| -> Vec<&str> {
-                vrs.iter().map(|&v| spec.variables[v as usize].name.as_str()).collect()
+                vrs.iter()
+                    .map(|&v| spec.variables[v as usize].name.as_str())
+                    .collect()
             };
             assert_eq!(
                 name(&declared),
@@ -117,11 +135,19 @@ mod dependencies {
         }
         model.write_outputs(&mut values);
         let before = values.clone();
-        for input in spec.variables.iter().filter(|v| v.causality == Causality::Input) {
+        for input in spec
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+        {
             values[input.value_reference as usize] += 123.0;
         }
         model.write_outputs(&mut values);
-        for out in spec.variables.iter().filter(|v| v.causality == Causality::Output) {
+        for out in spec
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+        {
             let o = out.value_reference as usize;
             assert_eq!(values[o], before[o], "{}: direct feedthrough", out.name);
         }
