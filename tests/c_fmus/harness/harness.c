@@ -182,6 +182,9 @@ static size_t structural_value(Instance *inst, ValueReference vr) {
 }
 
 size_t element_count(Instance *inst, const Variable *v) {
+    if (v->size_vr[0] == NO_VR && v->size_vr[1] == NO_VR) {
+        return v->size[0] * v->size[1];
+    }
     size_t n = 1;
     for (int k = 0; k < MAX_DIMENSIONS; k++) {
         n *= v->size_vr[k] != NO_VR ? structural_value(inst, v->size_vr[k]) : v->size[k];
