@@ -228,21 +228,8 @@ impl Solver for Bdf2 {
             return;
         }
         // The quadratic through the last three points (the line through two at the start).
-        let take = k.min(3);
-        let ts = &self.times[k - take..];
-        let xs = &self.states[k - take..];
         for (i, o) in out.iter_mut().enumerate() {
-            let mut value = 0.0;
-            for a in 0..take {
-                let mut l = 1.0;
-                for b in 0..take {
-                    if a != b {
-                        l *= (t - ts[b]) / (ts[a] - ts[b]);
-                    }
-                }
-                value += l * xs[a][i];
-            }
-            *o = value;
+            *o = self.extrapolate(i, t);
         }
     }
 
@@ -252,7 +239,8 @@ impl Solver for Bdf2 {
 }
 
 impl Bdf2 {
-    /// The quadratic through the last three points (or the line through two) at `t`, element `i`.
+    /// The quadratic through the last three points (or the line through two) at `t`, element
+    /// `i`: the dense output inside the last step, the predictor beyond it.
     fn extrapolate(&self, i: usize, t: f64) -> f64 {
         let k = self.times.len();
         let take = k.min(3);

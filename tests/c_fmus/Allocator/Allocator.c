@@ -37,8 +37,6 @@ typedef struct {
     int32_t allocated;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "blocks", T_INT32, C_PARAMETER, V_FIXED, Data, blocks),
     SCALAR(1, "size", T_INT32, C_PARAMETER, V_FIXED, Data, size),
@@ -110,10 +108,7 @@ const Model MODEL = {
     .token = "{5a0c3e9d-2b71-4f68-8d4e-c19a7b6f3e20}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .uses_memory_callbacks = true,
     .start = start,
     .calculate = calculate,

@@ -19,8 +19,6 @@ typedef struct {
     bool resting;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     STATE(1, "h", C_OUTPUT, Data, h),
@@ -90,10 +88,7 @@ const Model MODEL = {
     .token = "{6b3e1a9f-0c2d-4e5f-9a8b-7c6d5e4f3a2b}",
     .interfaces = CAN_ME,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .n_states = 2,
     .n_event_indicators = 1,
     .start = start,

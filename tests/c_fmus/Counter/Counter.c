@@ -36,8 +36,6 @@ typedef struct {
     bool discard_done;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "counter", T_INT32, C_OUTPUT, V_DISCRETE, Data, counter),
     SCALAR(1, "period", T_FLOAT64, C_PARAMETER, V_FIXED, Data, period),
@@ -146,10 +144,7 @@ const Model MODEL = {
     .token = "{3f1a9c52-7d4e-4b8a-9c61-5e2f0d8b7a13}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .start = start,
     .calculate = calculate,
     .exit_initialization = exit_initialization,

@@ -11,8 +11,6 @@ typedef struct {
     double x, der_x, k;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     STATE(1, "x", C_OUTPUT, Data, x),
@@ -41,10 +39,7 @@ const Model MODEL = {
     .token = "{4a5b6c7d-8e9f-4a0b-9c1d-2e3f4a5b6c7d}",
     .interfaces = CAN_CS | CAN_ME,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .n_states = 1,
     .start = start,
     .calculate = calculate,

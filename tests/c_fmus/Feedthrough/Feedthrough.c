@@ -30,7 +30,6 @@ typedef struct {
     double a_i[3], a_o[3];
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
 #define IN C_INPUT
 #define OUT C_OUTPUT
 
@@ -119,10 +118,7 @@ const Model MODEL = {
     .token = "{8e1f5a2c-3b6d-4c7e-9f80-a1b2c3d4e5f6}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .start = start,
     .calculate = calculate,
 };

@@ -37,8 +37,6 @@ typedef struct {
     bool warn;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     SCALAR(1, "u", T_FLOAT64, C_INPUT, V_CONTINUOUS, Data, u),
@@ -135,10 +133,7 @@ const Model MODEL = {
     .token = "{b2d4e6f8-1a3c-4e5f-8a7b-9c0d1e2f3a4b}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .n_states = 1,
     .start = start,
     .calculate = calculate,

@@ -20,8 +20,6 @@ typedef struct {
     double y[MAX];
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     SCALAR(1, "m", T_UINT64, C_STRUCTURAL, V_FIXED, Data, m),
@@ -58,10 +56,7 @@ const Model MODEL = {
     .token = "{1c2d3e4f-5a6b-4c7d-8e9f-0a1b2c3d4e5f}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .start = start,
     .calculate = calculate,
 };

@@ -18,8 +18,6 @@ typedef struct {
     bool step_events;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     SCALAR(1, "counter", T_INT32, C_OUTPUT, V_DISCRETE, Data, counter),
@@ -73,10 +71,7 @@ const Model MODEL = {
     .token = "{9d8c7b6a-5f4e-4d3c-8b2a-1f0e9d8c7b6a}",
     .interfaces = CAN_ME,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .start = start,
     .exit_initialization = exit_initialization,
     .event_update = event_update,

@@ -13,8 +13,6 @@ typedef struct {
     double y;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "u", T_FLOAT64, C_INPUT, V_CONTINUOUS, Data, u),
     SCALAR(1, "y", T_FLOAT64, C_OUTPUT, V_CONTINUOUS, Data, y),
@@ -31,10 +29,7 @@ const Model MODEL = {
     .token = "{7c0e5b1a-4f2d-4e8b-b3a6-2d9f1c8e0a57}",
     .interfaces = CAN_CS,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .start = start,
     .calculate = calculate,
 };

@@ -13,8 +13,6 @@ typedef struct {
     double x0, der_x0, x1, der_x1, mu;
 } Data;
 
-#define D(inst) ((Data *)model_data(inst))
-
 static const Variable VARIABLES[] = {
     SCALAR(0, "time", T_FLOAT64, C_INDEPENDENT, V_CONTINUOUS, Data, time_unused),
     STATE(1, "x0", C_OUTPUT, Data, x0),
@@ -59,10 +57,7 @@ const Model MODEL = {
     .token = "{2f4e6a8c-1b3d-4f5e-8a7c-9b0d1e2f3a4c}",
     .interfaces = CAN_ME,
     .data_size = sizeof(Data),
-    .variables = VARIABLES,
-    .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],
-    .categories = CATEGORIES,
-    .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0],
+    MODEL_TABLES,
     .n_states = 2,
     .start = start,
     .calculate = calculate,

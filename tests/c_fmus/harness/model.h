@@ -157,6 +157,14 @@ typedef struct {
 /* The one model of this binary, defined by the model's file. */
 extern const Model MODEL;
 
+/* The table and categories of a model file that names them VARIABLES and CATEGORIES. */
+#define MODEL_TABLES                                                                          \
+    .variables = VARIABLES, .n_variables = sizeof VARIABLES / sizeof VARIABLES[0],           \
+    .categories = CATEGORIES, .n_categories = sizeof CATEGORIES / sizeof CATEGORIES[0]
+
+/* The data of a model file that names its data struct Data. */
+#define D(inst) ((Data *)model_data(inst))
+
 /* ---------------------------------------------------------------- what models may call */
 
 /* The model's data (MODEL.data_size bytes, zeroed before start()). */
