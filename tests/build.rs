@@ -122,6 +122,20 @@ const LIBRARIES: &[Library] = &[
         fmi: 3,
         defines: &[],
     },
+    Library {
+        env: "AIRMOTOR_C_FMU_RESOURCE2",
+        file: "Resource2.so",
+        model: "Resource",
+        fmi: 2,
+        defines: &[],
+    },
+    Library {
+        env: "AIRMOTOR_C_FMU_RESOURCE3",
+        file: "Resource3.so",
+        model: "Resource",
+        fmi: 3,
+        defines: &[],
+    },
 ];
 
 fn main() {

@@ -526,3 +526,15 @@ variables = ["ode.x", "ft.Float64_array_output[1]", "ft.Float64_array_output[2]"
         }
     }
 }
+
+#[test]
+fn the_resource_folder_reaches_the_fmu_in_both_versions() {
+    for name in ["fmi2/Resource", "fmi3/Resource"] {
+        let (_, header, rows) = run(name, SimulateOptions::default());
+        assert_eq!(
+            column(&header, &rows, "y")[0],
+            2026.0,
+            "{name}: read resources/y.txt"
+        );
+    }
+}

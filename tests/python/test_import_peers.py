@@ -180,3 +180,13 @@ def test_model_exchange_dopri5_agrees_with_fmpy_cvode(version: str, model: str, 
             span = max(float(np.ptp(reference)), 1e-12)
             gap = float(np.max(np.abs(np.interp(result["time"], ours["time"], ours[name]) - reference)))
             assert gap <= 1e-3 * span, f"{name}: differs from CVode by {gap} (range {span})"
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_resource_folder_agrees_with_fmpy(version: str, tmp_path: Path) -> None:
+    path = c_fmu(f"{version}/Resource")
+    out = tmp_path / "out.csv"
+    run("simulate", str(path), "--output-file", str(out))
+    result = fmpy.simulate_fmu(str(path), output=["y"])
+    assert close(read(out)["y"], result["y"].astype(float))
+    assert read(out)["y"][0] == 2026

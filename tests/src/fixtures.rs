@@ -145,6 +145,8 @@ struct CFmu {
     fmi3: bool,
     xml: &'static str,
     library: &'static str,
+    /// Files under `resources/` in the archive.
+    resources: &'static [(&'static str, &'static [u8])],
 }
 
 /// Every C test FMU (the libraries are built by `build.rs`).
@@ -155,6 +157,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/Counter/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_COUNTER"),
+        resources: &[],
     },
     CFmu {
         name: "Integrator",
@@ -162,6 +165,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/Integrator/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_INTEGRATOR"),
+        resources: &[],
     },
     CFmu {
         name: "Trivial",
@@ -169,6 +173,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/Trivial/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_TRIVIAL"),
+        resources: &[],
     },
     CFmu {
         name: "Allocator",
@@ -176,6 +181,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/Allocator/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_ALLOCATOR"),
+        resources: &[],
     },
     CFmu {
         name: "Feedthrough",
@@ -183,6 +189,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/Feedthrough/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_FEEDTHROUGH"),
+        resources: &[],
     },
     CFmu {
         name: "Matrix",
@@ -190,6 +197,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/Matrix/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_MATRIX"),
+        resources: &[],
     },
     CFmu {
         name: "fmi2/BouncingBall",
@@ -197,6 +205,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/BouncingBall/fmi2/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_BOUNCINGBALL2"),
+        resources: &[],
     },
     CFmu {
         name: "fmi3/BouncingBall",
@@ -204,6 +213,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/BouncingBall/fmi3/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_BOUNCINGBALL3"),
+        resources: &[],
     },
     CFmu {
         name: "fmi2/VanDerPol",
@@ -211,6 +221,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/VanDerPol/fmi2/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_VANDERPOL2"),
+        resources: &[],
     },
     CFmu {
         name: "fmi3/VanDerPol",
@@ -218,6 +229,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/VanDerPol/fmi3/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_VANDERPOL3"),
+        resources: &[],
     },
     CFmu {
         name: "fmi2/Stair",
@@ -225,6 +237,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/Stair/fmi2/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_STAIR2"),
+        resources: &[],
     },
     CFmu {
         name: "fmi3/Stair",
@@ -232,6 +245,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/Stair/fmi3/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_STAIR3"),
+        resources: &[],
     },
     CFmu {
         name: "fmi2/Dahlquist",
@@ -239,6 +253,7 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         xml: include_str!("../c_fmus/Dahlquist/fmi2/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_DAHLQUIST2"),
+        resources: &[],
     },
     CFmu {
         name: "fmi3/Dahlquist",
@@ -246,6 +261,23 @@ const C_FMUS: &[CFmu] = &[
         fmi3: true,
         xml: include_str!("../c_fmus/Dahlquist/fmi3/modelDescription.xml"),
         library: env!("AIRMOTOR_C_FMU_DAHLQUIST3"),
+        resources: &[],
+    },
+    CFmu {
+        name: "fmi2/Resource",
+        model: "Resource",
+        fmi3: false,
+        xml: include_str!("../c_fmus/Resource/fmi2/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_RESOURCE2"),
+        resources: &[("y.txt", b"2026\n")],
+    },
+    CFmu {
+        name: "fmi3/Resource",
+        model: "Resource",
+        fmi3: true,
+        xml: include_str!("../c_fmus/Resource/fmi3/modelDescription.xml"),
+        library: env!("AIRMOTOR_C_FMU_RESOURCE3"),
+        resources: &[("y.txt", b"2026\n")],
     },
 ];
 
@@ -374,13 +406,17 @@ pub fn write_zip(path: &Path, entries: &[(&str, &[u8])]) {
 
 /// The entries of a valid C test FMU.
 fn valid_entries(name: &str) -> Vec<Entry> {
-    vec![
+    let mut entries = vec![
         Entry::File(
             "modelDescription.xml".to_owned(),
             model_description(name).as_bytes().to_vec(),
         ),
         Entry::File(binary_entry(name), read(&c_fmu_library(name))),
-    ]
+    ];
+    for (file, bytes) in c_fmu_entry(name).resources {
+        entries.push(Entry::File(format!("resources/{file}"), bytes.to_vec()));
+    }
+    entries
 }
 
 /// A valid `.fmu` of a C test FMU (see [`c_fmu_names`]: "Counter" is FMI 2.0 with

@@ -38,6 +38,40 @@ fmi2Status fmi2SetDebugLogging(fmi2Component component, fmi2Boolean loggingOn,
                                          categories);
 }
 
+static int hex_digit(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+/* The folder of a `file:` resource URI (percent-decoded, with a trailing '/'), or NULL. */
+static const char *resource_folder(const char *uri, char *out, size_t n) {
+    if (!uri || strncmp(uri, "file:", 5) != 0) {
+        return NULL;
+    }
+    const char *p = uri + 5;
+    if (strncmp(p, "///", 3) == 0) {
+        p += 2; /* file:///path */
+    } else if (strncmp(p, "//localhost/", 12) == 0) {
+        p += 11;
+    }
+    size_t k = 0;
+    for (; *p && k + 2 < n; p++) {
+        if (*p == '%' && hex_digit(p[1]) >= 0 && hex_digit(p[2]) >= 0) {
+            out[k++] = (char)(hex_digit(p[1]) * 16 + hex_digit(p[2]));
+            p += 2;
+        } else {
+            out[k++] = *p;
+        }
+    }
+    if (k == 0 || out[k - 1] != '/') {
+        out[k++] = '/';
+    }
+    out[k] = '\0';
+    return out;
+}
+
 static fmi2Component refuse(const fmi2CallbackFunctions *functions, fmi2String name,
                             const char *message) {
     if (functions && functions->logger) {
@@ -51,7 +85,6 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                               fmi2Boolean loggingOn) {
-    (void)fmuResourceLocation;
     (void)visible;
     if (!functions) {
         return NULL;
@@ -78,10 +111,12 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                  MODEL.token);
         return refuse(functions, instanceName, message);
     }
+    char resources[4096];
+    const char *folder = resource_folder(fmuResourceLocation, resources, sizeof resources);
     Instance *inst = instance_new(instanceName, 2, fmuType == fmi2CoSimulation, emit,
                                   (void (*)(void))functions->logger, functions->componentEnvironment,
                                   functions->allocateMemory, functions->freeMemory,
-                                  loggingOn != fmi2False);
+                                  loggingOn != fmi2False, folder);
     if (!inst) {
         return refuse(functions, instanceName, "out of memory");
     }

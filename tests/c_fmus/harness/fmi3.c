@@ -72,7 +72,6 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
                                           fmi3InstanceEnvironment instanceEnvironment,
                                           fmi3LogMessageCallback logMessage) {
     const char *const F = "fmi3InstantiateModelExchange";
-    (void)resourcePath;
     (void)visible;
     char buffer[256];
     if (!(MODEL.interfaces & CAN_ME)) {
@@ -83,7 +82,7 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
         return refuse(instanceEnvironment, logMessage, F, why);
     }
     Instance *inst = instance_new(instanceName, 3, false, emit, (void (*)(void))logMessage,
-                                  instanceEnvironment, NULL, NULL, loggingOn);
+                                  instanceEnvironment, NULL, NULL, loggingOn, resourcePath);
     return inst ? inst : refuse(instanceEnvironment, logMessage, F, "out of memory");
 }
 
@@ -94,7 +93,6 @@ fmi3Instance fmi3InstantiateCoSimulation(
     size_t nRequiredIntermediateVariables, fmi3InstanceEnvironment instanceEnvironment,
     fmi3LogMessageCallback logMessage, fmi3IntermediateUpdateCallback intermediateUpdate) {
     const char *const F = "fmi3InstantiateCoSimulation";
-    (void)resourcePath;
     (void)visible;
     (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables;
@@ -117,7 +115,7 @@ fmi3Instance fmi3InstantiateCoSimulation(
                       "no intermediate variables (providesIntermediateUpdate = false)");
     }
     Instance *inst = instance_new(instanceName, 3, true, emit, (void (*)(void))logMessage,
-                                  instanceEnvironment, NULL, NULL, loggingOn);
+                                  instanceEnvironment, NULL, NULL, loggingOn, resourcePath);
     return inst ? inst : refuse(instanceEnvironment, logMessage, F, "out of memory");
 }
 

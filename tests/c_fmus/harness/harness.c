@@ -107,6 +107,7 @@ bool bad_state(Instance *inst, const char *function, unsigned allowed) {
 void *model_data(Instance *inst) { return inst->data; }
 double instance_time(const Instance *inst) { return inst->time; }
 double instance_start_time(const Instance *inst) { return inst->start_time; }
+const char *instance_resources(const Instance *inst) { return inst->resources; }
 
 static const Variable *find(ValueReference vr) {
     for (size_t i = 0; i < MODEL.n_variables; i++) {
@@ -266,7 +267,7 @@ void instance_reset(Instance *inst) {
 
 Instance *instance_new(const char *name, int fmi_version, bool co_simulation, Emit emit,
                        void (*logger)(void), void *environment, void *(*allocate)(size_t, size_t),
-                       void (*release)(void *), bool logging_on) {
+                       void (*release)(void *), bool logging_on, const char *resources) {
     Instance probe = {0};
     probe.fmi_version = fmi_version;
     probe.allocate = allocate;
@@ -294,6 +295,14 @@ Instance *instance_new(const char *name, int fmi_version, bool co_simulation, Em
         return NULL;
     }
     memcpy(inst->name, name, strlen(name) + 1);
+    if (resources) {
+        inst->resources = instance_alloc(inst, strlen(resources) + 1);
+        if (!inst->resources) {
+            instance_delete(inst);
+            return NULL;
+        }
+        memcpy(inst->resources, resources, strlen(resources) + 1);
+    }
     inst->dx = inst->x + n_x;
     inst->z_previous = inst->z + n_z;
     instance_reset(inst);
@@ -311,6 +320,7 @@ void instance_delete(Instance *inst) {
     instance_free(inst, inst->x);
     instance_free(inst, inst->z);
     instance_free(inst, inst->name);
+    instance_free(inst, inst->resources);
     instance_free(inst, inst);
 }
 

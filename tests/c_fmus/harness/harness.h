@@ -36,6 +36,7 @@ struct Instance {
     void *environment; /* the importer's environment pointer */
     void *(*allocate)(size_t, size_t); /* FMI 2 allocateMemory, NULL: calloc */
     void (*release)(void *);           /* FMI 2 freeMemory, NULL: free */
+    char *resources; /* the resources folder with a trailing '/', or NULL */
     bool log_on[MAX_CATEGORIES];
     unsigned state;
     double start_time;
@@ -55,7 +56,7 @@ struct Instance {
 /* Instantiates (or NULL after logging why through `emit`). */
 Instance *instance_new(const char *name, int fmi_version, bool co_simulation, Emit emit,
                        void (*logger)(void), void *environment, void *(*allocate)(size_t, size_t),
-                       void (*release)(void *), bool logging_on);
+                       void (*release)(void *), bool logging_on, const char *resources);
 void instance_delete(Instance *inst);
 void instance_reset(Instance *inst);
 

@@ -171,6 +171,8 @@ extern const Model MODEL;
 void *model_data(Instance *inst);
 /* The current time. */
 double instance_time(const Instance *inst);
+/* The FMU's resources folder with a trailing '/' (FMI 2's URI decoded), or NULL. */
+const char *instance_resources(const Instance *inst);
 /* The start time given at initialisation. */
 double instance_start_time(const Instance *inst);
 /* Logs a message in `category` (sent if the category is enabled; errors always). */
