@@ -77,9 +77,13 @@ impl PortType {
                 Ok(Value::Text(text.to_owned()))
             }
             PortType::Boolean => match text {
-                "true" | "1" | "True" => Ok(Value::Number(1.0)),
-                "false" | "0" | "False" => Ok(Value::Number(0.0)),
-                _ => Err(format!("`{text}` is not a Boolean: write true or false")),
+                "true" | "True" => Ok(Value::Number(1.0)),
+                "false" | "False" => Ok(Value::Number(0.0)),
+                // As numbers (FMPy's CSV files write 0.0 / 1.0): 0 or 1 only.
+                _ => match text.parse::<f64>() {
+                    Ok(x) if x == 0.0 || x == 1.0 => Ok(Value::Number(x)),
+                    _ => Err(format!("`{text}` is not a Boolean: write true or false (or 1 or 0)")),
+                },
             },
             _ => {
                 let x: f64 = text
@@ -848,6 +852,8 @@ mod tests {
         assert!(PortType::UInt8.parse("256").is_err());
         assert!(PortType::Int32.parse("1.5").is_err());
         assert_eq!(PortType::Boolean.parse("true"), Ok(Value::Number(1.0)));
+        assert_eq!(PortType::Boolean.parse("0.0"), Ok(Value::Number(0.0)));
+        assert!(PortType::Boolean.parse("0.5").is_err());
         assert_eq!(hex_decode("0a1B"), Ok(vec![0x0a, 0x1b]));
         assert!(hex_decode("abc").is_err());
         assert_eq!(hex_encode(&[0, 255]), "00ff");
