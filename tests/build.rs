@@ -160,7 +160,9 @@ fn main() {
 fn build_shared(compiler: &cc::Tool, lib: &Library, target: &Path) {
     let mut command = compiler.to_command();
     command
-        .args(["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-O2"])
+        // Link-time optimisation inlines the harness into the exports: an FMU's per-call cost
+        // (what the Trivial benchmarks are about) stays close to a hand-written one's.
+        .args(["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-O2", "-flto"])
         .args(["-shared", "-fPIC", "-fvisibility=hidden"])
         .args(lib.defines)
         .arg("-o")

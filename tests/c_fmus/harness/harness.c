@@ -9,8 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Inlined into the per-call paths: get, set and doStep are the hot ones. */
+#define HOT static inline __attribute__((always_inline))
+
 /* Times closer than this are the same instant. */
-static double tolerance(double t) { return 1e-9 * (1.0 + fabs(t)); }
+HOT double tolerance(double t) { return 1e-9 * (1.0 + fabs(t)); }
 
 /* ---------------------------------------------------------------- memory and logging */
 
@@ -118,8 +121,12 @@ static const Variable *find(ValueReference vr) {
     return NULL;
 }
 
-/* The variable of this value reference and type (FMI 2 value references are unique per type). */
-static const Variable *find_typed(ValueReference vr, Type type) {
+/* The variable of this value reference and type (FMI 2 value references are unique per type).
+ * Tables listed in value-reference order find it at once. */
+HOT const Variable *find_typed(ValueReference vr, Type type) {
+    if (vr < MODEL.n_variables && MODEL.variables[vr].vr == vr && MODEL.variables[vr].type == type) {
+        return &MODEL.variables[vr];
+    }
     for (size_t i = 0; i < MODEL.n_variables; i++) {
         if (MODEL.variables[i].vr == vr && MODEL.variables[i].type == type) {
             return &MODEL.variables[i];
@@ -128,7 +135,7 @@ static const Variable *find_typed(ValueReference vr, Type type) {
     return NULL;
 }
 
-static size_t type_size(Type t) {
+HOT size_t type_size(Type t) {
     switch (t) {
     case T_FLOAT32: return sizeof(float);
     case T_FLOAT64: return sizeof(double);
@@ -164,7 +171,7 @@ static const char *type_label(const Instance *inst, Type t) {
     return type_name(t);
 }
 
-static void *field(Instance *inst, const Variable *v) { return (char *)inst->data + v->offset; }
+HOT void *field(Instance *inst, const Variable *v) { return (char *)inst->data + v->offset; }
 
 /* The value of an integer structural parameter. */
 static size_t structural_value(Instance *inst, ValueReference vr) {
@@ -235,7 +242,7 @@ static void free_owned_fields(Instance *inst) {
     }
 }
 
-static void calculate(Instance *inst) {
+HOT void calculate(Instance *inst) {
     if (inst->dirty) {
         inst->dirty = false;
         if (MODEL.calculate) {
@@ -433,24 +440,33 @@ Status get_values(Instance *inst, const char *function, Type type, const ValueRe
         return fail(inst, function, "valueReferences or values is NULL");
     }
     calculate(inst);
-    size_t total = 0;
-    for (size_t i = 0; i < nvr; i++) {
-        const Variable *v = find_typed(vr[i], type);
-        if (!v) {
-            return unknown(inst, function, vr[i], type);
+    if (check_n) {
+        /* FMI 3: the values must hold exactly the elements of the value references. */
+        size_t total = 0;
+        for (size_t i = 0; i < nvr; i++) {
+            const Variable *v = find_typed(vr[i], type);
+            if (!v) {
+                return unknown(inst, function, vr[i], type);
+            }
+            total += element_count(inst, v);
         }
-        total += element_count(inst, v);
-    }
-    if (check_n && total != n_values) {
-        return fail(inst, function, "nValues = %zu, but the %zu value references have %zu values",
-                    n_values, nvr, total);
+        if (total != n_values) {
+            return fail(inst, function,
+                        "nValues = %zu, but the %zu value references have %zu values", n_values,
+                        nvr, total);
+        }
     }
     size_t k = 0;
     const size_t size = type_size(type);
     for (size_t i = 0; i < nvr; i++) {
         const Variable *v = find_typed(vr[i], type);
+        if (!v) {
+            return unknown(inst, function, vr[i], type);
+        }
         size_t n = element_count(inst, v);
-        if (v->causality == C_INDEPENDENT) {
+        if (type == T_FLOAT64 && n == 1 && v->causality != C_INDEPENDENT) {
+            ((double *)values)[k] = *(const double *)field(inst, v);
+        } else if (v->causality == C_INDEPENDENT) {
             if (type == T_FLOAT64) {
                 ((double *)values)[k] = inst->time;
             } else {
@@ -462,8 +478,8 @@ Status get_values(Instance *inst, const char *function, Type type, const ValueRe
                 ((int *)values)[k + j] = b[j] ? 1 : 0;
             }
         } else if (type == T_STRING) {
-            char *const *s = field(inst, v);
-            ((const char **)values)[k] = *s ? *s : "";
+            char *const *str = field(inst, v);
+            ((const char **)values)[k] = *str ? *str : "";
         } else {
             memcpy((char *)values + k * size, field(inst, v), n * size);
         }
@@ -473,7 +489,7 @@ Status get_values(Instance *inst, const char *function, Type type, const ValueRe
 }
 
 /* Why `v` cannot be set now, or NULL. */
-static const char *not_settable(Instance *inst, const Variable *v) {
+HOT const char *not_settable(Instance *inst, const Variable *v) {
     const unsigned s = inst->state;
     switch (v->causality) {
     case C_INDEPENDENT: return "the independent variable";
@@ -497,7 +513,7 @@ static const char *not_settable(Instance *inst, const Variable *v) {
 }
 
 /* Checks that a variable may be set now (and the value, for a scalar). */
-static Status check_set(Instance *inst, const char *function, const Variable *v,
+HOT Status check_set(Instance *inst, const char *function, const Variable *v,
                         const void *value) {
     const char *why = not_settable(inst, v);
     if (why) {
@@ -543,9 +559,9 @@ Status set_values(Instance *inst, const char *function, Type type, const ValueRe
     if (nvr > 0 && (!vr || !values)) {
         return fail(inst, function, "valueReferences or values is NULL");
     }
-    size_t total = 0;
     const size_t size = type_size(type);
-    for (size_t i = 0; i < nvr; i++) {
+    size_t total = 0;
+    for (size_t i = 0; check_n && i < nvr; i++) {
         const Variable *v = find_typed(vr[i], type);
         if (!v) {
             return unknown(inst, function, vr[i], type);
@@ -559,6 +575,9 @@ Status set_values(Instance *inst, const char *function, Type type, const ValueRe
     size_t k = 0;
     for (size_t i = 0; i < nvr; i++) {
         const Variable *v = find_typed(vr[i], type);
+        if (!v) {
+            return unknown(inst, function, vr[i], type);
+        }
         size_t n = element_count(inst, v);
         bool b = false;
         const void *first = (const char *)values + k * size;
@@ -592,6 +611,8 @@ Status set_values(Instance *inst, const char *function, Type type, const ValueRe
             if (!set_string(inst, field(inst, v), ((const char *const *)values)[k])) {
                 return fail(inst, function, "out of memory");
             }
+        } else if (type == T_FLOAT64 && n == 1) {
+            *(double *)field(inst, v) = *(const double *)first;
         } else {
             memcpy(field(inst, v), first, n * size);
         }
@@ -733,6 +754,14 @@ Status cs_step(Instance *inst, const char *function, double t, double h, bool *t
                     inst->stop_time);
     }
     const double step = MODEL.internal_step ? MODEL.internal_step(inst) : 0.0;
+    if (step <= 0.0 && !inst->events.next_event_time_defined && MODEL.n_states == 0 &&
+        MODEL.n_event_indicators == 0 && !MODEL.step_completed) {
+        /* Nothing happens inside the step: straight to its end. */
+        inst->time = end;
+        inst->dirty = true;
+        *last_successful_time = end;
+        return MODEL.communication_step_completed ? MODEL.communication_step_completed(inst) : OK;
+    }
     int same_instant = 0;
     for (;;) {
         const Events *ev = &inst->events;
