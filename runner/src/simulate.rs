@@ -474,7 +474,22 @@ pub fn describe(fmu: &Fmu) -> String {
                 v.name.clone(),
                 format!("{:?}", v.causality).to_lowercase(),
                 format!("{:?}", v.variability).to_lowercase(),
-                format!("{:?}", v.ty),
+                if v.dimensions.is_empty() {
+                    format!("{:?}", v.ty)
+                } else {
+                    let dims: Vec<String> = v
+                        .dimensions
+                        .iter()
+                        .map(|dim| match (dim.start, dim.value_reference) {
+                            (Some(n), _) => n.to_string(),
+                            (None, Some(vr)) => d
+                                .variable_by_value_reference(vr)
+                                .map_or(format!("vr {vr}"), |p| p.name.clone()),
+                            (None, None) => "?".into(),
+                        })
+                        .collect();
+                    format!("{:?}[{}]", v.ty, dims.join(","))
+                },
                 v.start.clone().unwrap_or_default(),
                 v.unit.clone().unwrap_or_default(),
                 v.description.clone().unwrap_or_default(),
