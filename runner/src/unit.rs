@@ -759,11 +759,9 @@ impl Unit for FmuUnit {
 
     fn set_numbers(&mut self, ports: &[usize], values: &[f64]) -> Result<(), UnitError> {
         let c = self.groups(ports);
-        if self.cache[c].1.direct {
-            let vrs = std::mem::take(&mut self.cache[c].1.groups[0].vrs);
-            let result = self.instance.set_f64(&vrs, values);
-            self.cache[c].1.groups[0].vrs = vrs;
-            result?;
+        let g = &self.cache[c].1;
+        if g.direct {
+            self.instance.set_f64(&g.groups[0].vrs, values)?;
             return Ok(());
         }
         let mut buffer = std::mem::take(&mut self.scratch);
@@ -789,11 +787,9 @@ impl Unit for FmuUnit {
 
     fn get_numbers(&mut self, ports: &[usize], out: &mut [f64]) -> Result<(), UnitError> {
         let c = self.groups(ports);
-        if self.cache[c].1.direct {
-            let vrs = std::mem::take(&mut self.cache[c].1.groups[0].vrs);
-            let result = self.instance.get_f64(&vrs, out);
-            self.cache[c].1.groups[0].vrs = vrs;
-            result?;
+        let g = &self.cache[c].1;
+        if g.direct {
+            self.instance.get_f64(&g.groups[0].vrs, out)?;
             return Ok(());
         }
         let mut buffer = std::mem::take(&mut self.scratch);

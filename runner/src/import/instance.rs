@@ -385,7 +385,7 @@ impl Instance {
     pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
         let h = self.handle;
         let (start, stop, tol) = (self.start, self.stop, self.tolerance);
-        match self.api {
+        match &self.api {
             // SAFETY: a live instance of this library.
             Api::Fmi2(f) => self.call("fmi2EnterInitializationMode", || unsafe {
                 (f.enter_initialization_mode)(h)
@@ -408,7 +408,7 @@ impl Instance {
     /// Exits initialisation mode (into step mode).
     pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: a live instance of this library.
             Api::Fmi2(f) => self.call("fmi2ExitInitializationMode", || unsafe {
                 (f.exit_initialization_mode)(h)
@@ -424,7 +424,7 @@ impl Instance {
     /// Writes Float64 (FMI 2 Real) variables.
     pub fn set_f64(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements.
             Api::Fmi2(f) => self.call("fmi2SetReal", || unsafe {
                 (f.set_real)(h, vrs.as_ptr(), vrs.len(), values.as_ptr())
@@ -440,7 +440,7 @@ impl Instance {
     /// Reads Float64 (FMI 2 Real) variables into `out`.
     pub fn get_f64(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements.
             Api::Fmi2(f) => self.call("fmi2GetReal", || unsafe {
                 (f.get_real)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
@@ -456,7 +456,7 @@ impl Instance {
     /// Writes Int32 (FMI 2 Integer) variables.
     pub fn set_i32(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements.
             Api::Fmi2(f) => self.call("fmi2SetInteger", || unsafe {
                 (f.set_integer)(h, vrs.as_ptr(), vrs.len(), values.as_ptr())
@@ -472,7 +472,7 @@ impl Instance {
     /// Reads Int32 (FMI 2 Integer) variables into `out`.
     pub fn get_i32(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements.
             Api::Fmi2(f) => self.call("fmi2GetInteger", || unsafe {
                 (f.get_integer)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
@@ -488,7 +488,7 @@ impl Instance {
     /// Writes Boolean variables.
     pub fn set_bool(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             Api::Fmi2(f) => {
                 let ints: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
                 // SAFETY: arrays of nvr elements.
@@ -507,7 +507,7 @@ impl Instance {
     /// Reads Boolean variables into `out`.
     pub fn get_bool(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             Api::Fmi2(f) => {
                 let mut ints = vec![0 as c_int; vrs.len()];
                 // SAFETY: arrays of nvr elements.
@@ -537,7 +537,7 @@ impl Instance {
             .map_err(|_| ImportError::Usage("a string value holds a NUL".into()))?;
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements; the strings live through the call.
             Api::Fmi2(f) => self.call("fmi2SetString", || unsafe {
                 (f.set_string)(h, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
@@ -554,7 +554,7 @@ impl Instance {
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, ImportError> {
         let mut ptrs = vec![std::ptr::null::<c_char>(); vrs.len()];
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: arrays of nvr elements.
             Api::Fmi2(f) => self.call("fmi2GetString", || unsafe {
                 (f.get_string)(h, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr())
@@ -571,7 +571,7 @@ impl Instance {
     /// One communication step from `t` by `h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, ImportError> {
         let handle = self.handle;
-        match self.kind {
+        match &self.kind {
             Kind::Cs2(f) => {
                 // SAFETY: a live instance of this library.
                 let status = self.call("fmi2DoStep", || unsafe { (f.do_step)(handle, t, h, 1) })?;
@@ -621,7 +621,7 @@ impl Instance {
     /// Reads FMI 3 variables of type `T` (all elements of arrays, in order) into `out`.
     pub fn get3<T: Fmi3Value>(&mut self, vrs: &[u32], out: &mut [T]) -> Result<(), ImportError> {
         let h = self.handle;
-        let Api::Fmi3(f) = self.api else {
+        let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
         };
         let get = T::getter(&f);
@@ -635,7 +635,7 @@ impl Instance {
     /// Writes FMI 3 variables of type `T` (all elements of arrays, in order).
     pub fn set3<T: Fmi3Value>(&mut self, vrs: &[u32], values: &[T]) -> Result<(), ImportError> {
         let h = self.handle;
-        let Api::Fmi3(f) = self.api else {
+        let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
         };
         let set = T::setter(&f);
@@ -649,7 +649,7 @@ impl Instance {
     /// Reads FMI 3 Binary variables, copied at once.
     pub fn get_binary(&mut self, vrs: &[u32]) -> Result<Vec<Vec<u8>>, ImportError> {
         let h = self.handle;
-        let Api::Fmi3(f) = self.api else {
+        let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage("Binary is an FMI 3 type".into()));
         };
         let mut sizes = vec![0usize; vrs.len()];
@@ -682,7 +682,7 @@ impl Instance {
     /// Writes FMI 3 Binary variables.
     pub fn set_binary(&mut self, vrs: &[u32], values: &[&[u8]]) -> Result<(), ImportError> {
         let h = self.handle;
-        let Api::Fmi3(f) = self.api else {
+        let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage("Binary is an FMI 3 type".into()));
         };
         let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
@@ -704,7 +704,7 @@ impl Instance {
     /// FMI 3: enters Configuration Mode (structural parameters may be set), or leaves it.
     pub fn configuration_mode(&mut self, enter: bool) -> Result<(), ImportError> {
         let h = self.handle;
-        let Api::Fmi3(f) = self.api else {
+        let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage(
                 "Configuration Mode is an FMI 3 state".into(),
             ));
@@ -735,7 +735,7 @@ impl Instance {
     /// ME: enters Event Mode.
     pub fn enter_event_mode(&mut self) -> Result<(), ImportError> {
         let h = self.handle;
-        match (self.api, self.kind) {
+        match (&self.api, &self.kind) {
             (_, Kind::Me2(m)) => {
                 // SAFETY: a live instance of this library.
                 self.call("fmi2EnterEventMode", || unsafe { (m.enter_event_mode)(h) })
@@ -752,7 +752,7 @@ impl Instance {
     /// ME: one pass of the event iteration (fmi2NewDiscreteStates / fmi3UpdateDiscreteStates).
     pub fn update_discrete_states(&mut self) -> Result<EventInfo, ImportError> {
         let h = self.handle;
-        match (self.api, self.kind) {
+        match (&self.api, &self.kind) {
             (_, Kind::Me2(m)) => {
                 let mut info = fmi2EventInfo {
                     newDiscreteStatesNeeded: 0,
@@ -804,7 +804,7 @@ impl Instance {
     /// ME: enters Continuous-Time Mode.
     pub fn enter_continuous_time_mode(&mut self) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.kind {
+        match &self.kind {
             // SAFETY: a live instance of this library.
             Kind::Me2(m) => self.call("fmi2EnterContinuousTimeMode", || unsafe {
                 (m.enter_continuous_time_mode)(h)
@@ -821,7 +821,7 @@ impl Instance {
     /// ME: tells the FMU an integrator step was accepted; `(enter event mode, terminate)`.
     pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), ImportError> {
         let h = self.handle;
-        match self.kind {
+        match &self.kind {
             Kind::Me2(m) => {
                 let (mut event, mut terminate) = (0 as c_int, 0 as c_int);
                 // SAFETY: a live instance; the outputs are our locals.
@@ -845,7 +845,7 @@ impl Instance {
     /// ME: sets the time.
     pub fn set_time(&mut self, t: f64) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.kind {
+        match &self.kind {
             // SAFETY: a live instance of this library.
             Kind::Me2(m) => self.call("fmi2SetTime", || unsafe { (m.set_time)(h, t) }),
             // SAFETY: a live instance of this library.
@@ -858,7 +858,7 @@ impl Instance {
     /// ME: sets the continuous states.
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.kind {
+        match &self.kind {
             // SAFETY: an array of nx values.
             Kind::Me2(m) => self.call("fmi2SetContinuousStates", || unsafe {
                 (m.set_continuous_states)(h, x.as_ptr(), x.len())
@@ -908,7 +908,7 @@ impl Instance {
     /// Ends the run (the instance is freed on drop).
     pub fn terminate(&mut self) -> Result<(), ImportError> {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             // SAFETY: a live instance of this library.
             Api::Fmi2(f) => self.call("fmi2Terminate", || unsafe { (f.terminate)(h) }),
             // SAFETY: a live instance of this library.
@@ -921,7 +921,7 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         let h = self.handle;
-        match self.api {
+        match &self.api {
             Api::Fmi2(f) => {
                 let scope = memory::Scope::enter(self.memory);
                 // SAFETY: the handle is live and freed exactly once, here.
