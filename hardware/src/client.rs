@@ -271,9 +271,8 @@ impl Client {
             }
             Table::Coil => {
                 let bits: Vec<bool> = values.iter().map(|&v| v != 0).collect();
-                let r = self.call(async |ctx: &mut Context| {
-                    ctx.write_multiple_coils(address, &bits).await
-                });
+                let r = self
+                    .call(async |ctx: &mut Context| ctx.write_multiple_coils(address, &bits).await);
                 self.settle(request, r)
             }
             t => Err(IoError::Protocol(format!("{} is read-only", t.name()))),

@@ -499,8 +499,13 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
     for s in &spec.signals {
         let name = s.name.get_ref();
         let span = s.name.span();
-        if !name.chars().next().is_some_and(|ch| ch.is_ascii_alphabetic())
-            || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+        if !name
+            .chars()
+            .next()
+            .is_some_and(|ch| ch.is_ascii_alphabetic())
+            || !name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
         {
             return Err(c.error(
                 span,
@@ -508,7 +513,10 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
             ));
         }
         if signals.iter().any(|o| &o.name == name) {
-            return Err(c.error(span, format!("name = \"{name}\": two signals have this name")));
+            return Err(c.error(
+                span,
+                format!("name = \"{name}\": two signals have this name"),
+            ));
         }
         let table = *s.table.get_ref();
         let access = *s.access.get_ref();
@@ -579,7 +587,10 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
         }
         let codec = Codec {
             ty,
-            order: s.word_order.as_ref().map_or(WordOrder::Abcd, |o| *o.get_ref()),
+            order: s
+                .word_order
+                .as_ref()
+                .map_or(WordOrder::Abcd, |o| *o.get_ref()),
             gain,
             offset,
         };
@@ -661,7 +672,10 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
         if end > 65536 {
             return Err(c.error(
                 s.address.span(),
-                format!("signal `{name}`: address {address} + {} registers passes 65535", ty.width()),
+                format!(
+                    "signal `{name}`: address {address} + {} registers passes 65535",
+                    ty.width()
+                ),
             ));
         }
         if let Some((_, a, b, other)) = used
@@ -740,7 +754,10 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
         port: conn.port,
         unit_id: conn.unit_id,
         connect_timeout: conn.connect_timeout_ms / 1000.0,
-        request_timeout: conn.request_timeout_ms.as_ref().map(|t| t.get_ref() / 1000.0),
+        request_timeout: conn
+            .request_timeout_ms
+            .as_ref()
+            .map(|t| t.get_ref() / 1000.0),
         cycle: spec.cycle,
         faults: spec.faults,
         safe_state: spec.safe_state,
@@ -802,30 +819,69 @@ word_order = "cdab"
     #[test]
     fn mistakes_are_named_with_their_place() {
         let e = error(&GOOD.replace("safe = 0\n", ""));
-        assert!(e.starts_with("dev.toml:7:8: signal `valve_command` is written but has no safe value"), "{e}");
+        assert!(
+            e.starts_with("dev.toml:7:8: signal `valve_command` is written but has no safe value"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("address = 1", "address = 0"));
-        assert!(e.contains("dev.toml:19:11: signal `adc_speed`: holding 0..0 overlaps `valve_command`"), "{e}");
+        assert!(
+            e.contains("dev.toml:19:11: signal `adc_speed`: holding 0..0 overlaps `valve_command`"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("table = \"input\"", "table = \"holding\""));
-        assert!(e.contains("signal `speed`: holding 0..1 overlaps `valve_command`"), "{e}");
+        assert!(
+            e.contains("signal `speed`: holding 0..1 overlaps `valve_command`"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("safe = 0", "safe = 5000"));
-        assert!(e.contains("safe = 5000 lies outside its limits [-4095, 4095]"), "{e}");
+        assert!(
+            e.contains("safe = 5000 lies outside its limits [-4095, 4095]"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("type = \"f32\"", "type = \"f64\""));
         assert!(e.contains("dev.toml:26:8: unknown variant `f64`"), "{e}");
         let e = error(&GOOD.replace("port = 5020", "port = 5020\nspeed = 1"));
         assert!(e.contains("unknown field `speed`"), "{e}");
-        let e = error(&GOOD.replace("table = \"holding\"\naddress = 0", "table = \"input\"\naddress = 9"));
+        let e = error(&GOOD.replace(
+            "table = \"holding\"\naddress = 0",
+            "table = \"input\"\naddress = 9",
+        ));
         assert!(e.contains("a `write` signal needs a writable table"), "{e}");
         let e = error(&GOOD.replace("type = \"i16\"", "type = \"bool\""));
-        assert!(e.contains("type = \"bool\" needs a `coil` or `discrete` table"), "{e}");
+        assert!(
+            e.contains("type = \"bool\" needs a `coil` or `discrete` table"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("type = \"i16\"", "type = \"i16\"\ngain = 0.0"));
         assert!(e.contains("gain = 0 must be finite and not 0"), "{e}");
         let e = error(&GOOD.replace("limits = [-4095, 4095]", "limits = [-40000, 4095]"));
         assert!(e.contains("reach past what a i16"), "{e}");
-        let e = error(&GOOD.replace("type = \"i16\"", "type = \"i16\"\ngain = 2.0").replace("safe = 0", "safe = 3"));
-        assert!(e.contains("safe = 3 is not a whole number of raw counts (gain 2, offset 0); the nearest is 4"), "{e}");
-        let e = error(&GOOD.replace("word_order = \"cdab\"", "").replace("type = \"i16\"", "type = \"i16\"\nword_order = \"cdab\""));
-        assert!(e.contains("word_order applies to u32, i32 and f32, not i16"), "{e}");
-        let e = error(&format!("{GOOD}\n[watchdog]\nsetup = [{{ table = \"holding\", address = 1, value = 10 }}]\n"));
-        assert!(e.contains("watchdog: holding 1 is signal `adc_speed`'s register"), "{e}");
+        let e = error(
+            &GOOD
+                .replace("type = \"i16\"", "type = \"i16\"\ngain = 2.0")
+                .replace("safe = 0", "safe = 3"),
+        );
+        assert!(
+            e.contains(
+                "safe = 3 is not a whole number of raw counts (gain 2, offset 0); the nearest is 4"
+            ),
+            "{e}"
+        );
+        let e = error(
+            &GOOD
+                .replace("word_order = \"cdab\"", "")
+                .replace("type = \"i16\"", "type = \"i16\"\nword_order = \"cdab\""),
+        );
+        assert!(
+            e.contains("word_order applies to u32, i32 and f32, not i16"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "{GOOD}\n[watchdog]\nsetup = [{{ table = \"holding\", address = 1, value = 10 }}]\n"
+        ));
+        assert!(
+            e.contains("watchdog: holding 1 is signal `adc_speed`'s register"),
+            "{e}"
+        );
     }
 }

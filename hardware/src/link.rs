@@ -30,7 +30,7 @@ pub struct LinkOptions {
     /// Ask for SCHED_FIFO and locked memory.
     pub realtime: bool,
     /// Set from outside (a signal handler) to stop the run; the link then goes safe.
-    pub stop: Option<Arc<AtomicBool>>,
+    pub stop: Option<&'static AtomicBool>,
 }
 
 /// Why the link could not start: nothing was written to the device.
@@ -380,7 +380,11 @@ fn make_safe(
     {
         for r in &w.teardown {
             if client
-                .write(*r.table.get_ref(), *r.address.get_ref(), &[*r.value.get_ref()])
+                .write(
+                    *r.table.get_ref(),
+                    *r.address.get_ref(),
+                    &[*r.value.get_ref()],
+                )
                 .is_ok()
             {
                 report.teardown += 1;
@@ -423,9 +427,12 @@ impl Link {
             .map(|b| (b.table, b.address, b.count))
             .collect();
         let tried = plan.describe(&probe_ops).join(", ");
-        client
-            .run(&plan, &probe_ops, &mut frame)
-            .map_err(|e| no_answer(format!("connected, then {tried} (timeout {} ms): {e}", timeout * 1000.0)))?;
+        client.run(&plan, &probe_ops, &mut frame).map_err(|e| {
+            no_answer(format!(
+                "connected, then {tried} (timeout {} ms): {e}",
+                timeout * 1000.0
+            ))
+        })?;
         for (table, address, count) in write_reads {
             let mut buf = vec![0; usize::from(count)];
             client.read(table, address, count, &mut buf).map_err(|e| {
@@ -443,7 +450,11 @@ impl Link {
         if let Some(w) = &device.watchdog {
             for r in &w.setup {
                 client
-                    .write(*r.table.get_ref(), *r.address.get_ref(), &[*r.value.get_ref()])
+                    .write(
+                        *r.table.get_ref(),
+                        *r.address.get_ref(),
+                        &[*r.value.get_ref()],
+                    )
                     .map_err(|e| {
                         no_answer(format!(
                             "connected and read; then the watchdog setup write {} {} = {}: {e}",
@@ -457,7 +468,10 @@ impl Link {
         }
         let shared = Arc::new(Shared {
             state: Mutex::new(State {
-                command: writes_of(&device).iter().map(|s| s.safe.unwrap_or(0.0)).collect(),
+                command: writes_of(&device)
+                    .iter()
+                    .map(|s| s.safe.unwrap_or(0.0))
+                    .collect(),
                 command_slot: 0,
                 measurement: initial.clone(),
                 done: None,
@@ -537,11 +551,14 @@ impl Link {
         let worker = Worker {
             device: self.device.clone(),
             plan: self.plan.clone(),
-            report: self.empty_report(RealtimeMode {
-                requested: self.options.realtime,
-                mode: String::new(),
-                refused: None,
-            }, &client),
+            report: self.empty_report(
+                RealtimeMode {
+                    requested: self.options.realtime,
+                    mode: String::new(),
+                    refused: None,
+                },
+                &client,
+            ),
             client,
             options: self.options.clone(),
             realtime: RealtimeMode {
@@ -587,11 +604,7 @@ impl Link {
             if s.done.is_some_and(|d| d >= slot) {
                 break;
             }
-            s = self
-                .shared
-                .cv
-                .wait(s)
-                .unwrap_or_else(|e| e.into_inner());
+            s = self.shared.cv.wait(s).unwrap_or_else(|e| e.into_inner());
         }
         measurement.copy_from_slice(&s.measurement[..measurement.len()]);
         self.last_slot = slot;
@@ -629,7 +642,13 @@ impl Link {
                     refused: None,
                 };
                 let mut r = self.empty_report(realtime, &client);
-                r.safe_state = Some(make_safe(&self.device, &self.plan, &mut client, trigger, false));
+                r.safe_state = Some(make_safe(
+                    &self.device,
+                    &self.plan,
+                    &mut client,
+                    trigger,
+                    false,
+                ));
                 r
             }),
         };
@@ -640,10 +659,19 @@ impl Link {
                 mode: "unknown".into(),
                 refused: None,
             };
-            let mut client = Client::new(&self.device, Duration::from_secs_f64(self.options.period.max(0.05)))
-                .expect("resolved before");
+            let mut client = Client::new(
+                &self.device,
+                Duration::from_secs_f64(self.options.period.max(0.05)),
+            )
+            .expect("resolved before");
             let mut r = self.empty_report(realtime, &client);
-            r.safe_state = Some(make_safe(&self.device, &self.plan, &mut client, trigger, false));
+            r.safe_state = Some(make_safe(
+                &self.device,
+                &self.plan,
+                &mut client,
+                trigger,
+                false,
+            ));
             r
         });
         self.report = Some(report.clone());
@@ -659,7 +687,11 @@ impl Drop for Link {
                 eprintln!(
                     "{}: safe values {} ({})",
                     r.address,
-                    if s.written { "written" } else { "NOT confirmed" },
+                    if s.written {
+                        "written"
+                    } else {
+                        "NOT confirmed"
+                    },
                     s.values
                         .iter()
                         .map(|(k, v)| format!("{k} = {v}"))
@@ -709,7 +741,10 @@ impl Worker {
             Err(_) => ("a panic in the link thread".to_owned(), false),
         };
         if self.report.safe_state.is_none() {
-            self.client.disconnect();
+            if !normal {
+                // After a panic the connection's state is unknown: start afresh.
+                self.client.disconnect();
+            }
             let safe = make_safe(&self.device, &self.plan, &mut self.client, &trigger, normal);
             self.report.safe_state = Some(safe);
             if !normal {
@@ -815,12 +850,7 @@ impl Worker {
         Ok(false)
     }
 
-    fn publish(
-        &mut self,
-        slot: u64,
-        info: CycleInfo,
-        measurement: Option<&[f64]>,
-    ) {
+    fn publish(&mut self, slot: u64, info: CycleInfo, measurement: Option<&[f64]>) {
         let mut s = self.shared.lock();
         while s.cycles.len() < slot as usize {
             // Skipped slots.
@@ -931,11 +961,15 @@ impl Worker {
             if read_ok {
                 frame.get(&self.plan, &reads, &mut measurement);
                 if let Some(what) = out_of_limits(&reads, &measurement) {
-                    self.publish(k, CycleInfo {
-                        lateness_us: wake.lateness_ns as f64 / 1e3,
-                        io_us: io_ns as f64 / 1e3,
-                        missed: false,
-                    }, Some(&measurement));
+                    self.publish(
+                        k,
+                        CycleInfo {
+                            lateness_us: wake.lateness_ns as f64 / 1e3,
+                            io_us: io_ns as f64 / 1e3,
+                            missed: false,
+                        },
+                        Some(&measurement),
+                    );
                     return Err(Stopped::Fault(Fault {
                         reason: format!("measurement out of range: {what}"),
                         time: self.time_of(k),
@@ -966,11 +1000,15 @@ impl Worker {
             }
             for skipped in k + 1..next {
                 if let Some(reason) = policy.deadline(skipped, ok) {
-                    self.publish(next - 1, CycleInfo {
-                        lateness_us: f64::NAN,
-                        io_us: f64::NAN,
-                        missed: true,
-                    }, None);
+                    self.publish(
+                        next - 1,
+                        CycleInfo {
+                            lateness_us: f64::NAN,
+                            io_us: f64::NAN,
+                            missed: true,
+                        },
+                        None,
+                    );
                     return Err(Stopped::Fault(Fault {
                         reason,
                         time: self.time_of(skipped),
@@ -980,11 +1018,15 @@ impl Worker {
             }
             if next > k + 1 {
                 // Release the master through the skipped slots.
-                self.publish(next - 1, CycleInfo {
-                    lateness_us: f64::NAN,
-                    io_us: f64::NAN,
-                    missed: true,
-                }, None);
+                self.publish(
+                    next - 1,
+                    CycleInfo {
+                        lateness_us: f64::NAN,
+                        io_us: f64::NAN,
+                        missed: true,
+                    },
+                    None,
+                );
             }
             k = next;
         }

@@ -94,11 +94,21 @@ fn blocks(signals: &[&Signal], gap: u16, max_regs: u16) -> (Vec<Block>, Vec<Slot
     let mut order: Vec<usize> = (0..signals.len()).collect();
     order.sort_by_key(|&i| (signals[i].table, signals[i].address));
     let mut blocks: Vec<Block> = Vec::new();
-    let mut slots = vec![Slot { block: 0, offset: 0 }; signals.len()];
+    let mut slots = vec![
+        Slot {
+            block: 0,
+            offset: 0
+        };
+        signals.len()
+    ];
     for i in order {
         let s = signals[i];
         let end = u32::from(s.address) + u32::from(s.width());
-        let limit = if s.table.is_bits() { MAX_BITS } else { max_regs };
+        let limit = if s.table.is_bits() {
+            MAX_BITS
+        } else {
+            max_regs
+        };
         let joins = blocks.last().is_some_and(|b| {
             let b_end = u32::from(b.address) + u32::from(b.count);
             b.table == s.table
@@ -134,8 +144,8 @@ impl IoPlan {
         let read_ops: Vec<Op> = (0..read_blocks.len()).map(Op::Read).collect();
         let mut exchange = Vec::new();
         // FC 23 takes one holding write block and one holding read block.
-        let allowed = device.cycle.read_write_multiple
-            && device.cycle.actuation == Actuation::Deadline;
+        let allowed =
+            device.cycle.read_write_multiple && device.cycle.actuation == Actuation::Deadline;
         let pair = write_blocks
             .iter()
             .position(|b| b.table == Table::Holding && b.count <= MAX_RW_WRITE_REGISTERS)
@@ -236,7 +246,11 @@ impl Frame {
             if let Some([lo, hi]) = s.limits
                 && !(lo..=hi).contains(&v)
             {
-                v = if v.is_nan() { s.safe.unwrap_or(lo) } else { v.clamp(lo, hi) };
+                v = if v.is_nan() {
+                    s.safe.unwrap_or(lo)
+                } else {
+                    v.clamp(lo, hi)
+                };
                 clamped.to_limits += 1;
             }
             let regs = &mut self.write[slot.block][slot.offset..];
@@ -258,17 +272,20 @@ impl Frame {
 /// The first read signal whose value lies outside its limits: `name = value outside [lo, hi]`.
 pub fn out_of_limits(reads: &[&Signal], values: &[f64]) -> Option<String> {
     reads.iter().zip(values).find_map(|(s, &v)| match s.limits {
-        Some([lo, hi]) if !(lo..=hi).contains(&v) => Some(format!(
-            "{} = {v} outside its limits [{lo}, {hi}]",
-            s.name
-        )),
+        Some([lo, hi]) if !(lo..=hi).contains(&v) => {
+            Some(format!("{} = {v} outside its limits [{lo}, {hi}]", s.name))
+        }
         _ => None,
     })
 }
 
 /// The signals of `device` with `access`, in file order.
 pub fn of(device: &Device, access: Access) -> Vec<&Signal> {
-    device.signals.iter().filter(|s| s.access == access).collect()
+    device
+        .signals
+        .iter()
+        .filter(|s| s.access == access)
+        .collect()
 }
 
 #[cfg(test)]
@@ -323,14 +340,27 @@ gain = 0.001
         let plan = IoPlan::new(&d);
         assert_eq!(
             plan.describe(&plan.exchange),
-            ["FC 23 write holding 10..11, read holding 0..3", "FC 4 read input 0..1"]
+            [
+                "FC 23 write holding 10..11, read holding 0..3",
+                "FC 4 read input 0..1"
+            ]
         );
-        assert_eq!(plan.describe(&plan.write_ops), ["FC 16 write holding 10..11"]);
-        let d = device(&RIG.replace("host = \"127.0.0.1\"", "host = \"127.0.0.1\"\n[cycle]\nread_write_multiple = false"));
+        assert_eq!(
+            plan.describe(&plan.write_ops),
+            ["FC 16 write holding 10..11"]
+        );
+        let d = device(&RIG.replace(
+            "host = \"127.0.0.1\"",
+            "host = \"127.0.0.1\"\n[cycle]\nread_write_multiple = false",
+        ));
         let plan = IoPlan::new(&d);
         assert_eq!(
             plan.describe(&plan.exchange),
-            ["FC 16 write holding 10..11", "FC 3 read holding 0..3", "FC 4 read input 0..1"]
+            [
+                "FC 16 write holding 10..11",
+                "FC 3 read holding 0..3",
+                "FC 4 read input 0..1"
+            ]
         );
     }
 

@@ -148,9 +148,13 @@ impl Shared {
         let mut image = self.image();
         let mut wrote = None;
         let response = match request {
-            Request::ReadCoils(a, n) => {
-                Response::ReadCoils(image.range(Table::Coil, a, n)?.iter().map(|&b| b != 0).collect())
-            }
+            Request::ReadCoils(a, n) => Response::ReadCoils(
+                image
+                    .range(Table::Coil, a, n)?
+                    .iter()
+                    .map(|&b| b != 0)
+                    .collect(),
+            ),
             Request::ReadDiscreteInputs(a, n) => Response::ReadDiscreteInputs(
                 image
                     .range(Table::Discrete, a, n)?
@@ -267,7 +271,10 @@ struct Conn {
 }
 
 fn aborted() -> io::Error {
-    io::Error::new(io::ErrorKind::ConnectionAborted, "dropped by fault injection")
+    io::Error::new(
+        io::ErrorKind::ConnectionAborted,
+        "dropped by fault injection",
+    )
 }
 
 impl AsyncRead for Conn {
@@ -425,8 +432,16 @@ pub fn emulate(
     stop: &AtomicBool,
 ) -> Result<EmulatorReport, String> {
     let mode = setup_thread(realtime);
-    let writes: Vec<_> = device.signals.iter().filter(|s| s.access == Access::Write).collect();
-    let reads: Vec<_> = device.signals.iter().filter(|s| s.access == Access::Read).collect();
+    let writes: Vec<_> = device
+        .signals
+        .iter()
+        .filter(|s| s.access == Access::Write)
+        .collect();
+    let reads: Vec<_> = device
+        .signals
+        .iter()
+        .filter(|s| s.access == Access::Read)
+        .collect();
     let mut inputs = vec![0.0; writes.len()];
     let mut outputs = vec![0.0; reads.len()];
     let put = |outputs: &[f64]| {

@@ -51,8 +51,8 @@ fn server(injection: Injection) -> (Server, Arc<Device>) {
     let mut image = Image::for_device(&probe);
     image.holding[0] = 1234; // not safe: the test sees the safe value arrive
     image.holding[1] = 800;
-    let server = Server::start("127.0.0.1:0".parse().unwrap(), image, injection, false)
-        .expect("server");
+    let server =
+        Server::start("127.0.0.1:0".parse().unwrap(), image, injection, false).expect("server");
     let port = server.addr.port();
     (server, device(port, ""))
 }
@@ -94,7 +94,13 @@ fn cycles_exchange_registers_and_the_end_leaves_the_device_safe() {
     assert!(safe_in(&server));
     assert_eq!(report.slots, 21);
     assert!(report.fault.is_none());
-    assert_eq!(report.requests, ["FC 23 write holding 0, read holding 1", "FC 4 read input 0..1"]);
+    assert_eq!(
+        report.requests,
+        [
+            "FC 23 write holding 0, read holding 1",
+            "FC 4 read input 0..1"
+        ]
+    );
 }
 
 fn tripped(injection: Injection, extra_steps: u64) -> (Server, String) {
@@ -120,7 +126,10 @@ fn tripped(injection: Injection, extra_steps: u64) -> (Server, String) {
     let safe = report.safe_state.expect("safe");
     assert_eq!(report.fault.as_ref(), Some(&fault));
     assert!(safe.trigger.starts_with("fault"), "{safe:?}");
-    (server, format!("{} | {}", fault.reason, safe.error.unwrap_or_default()))
+    (
+        server,
+        format!("{} | {}", fault.reason, safe.error.unwrap_or_default()),
+    )
 }
 
 #[test]
@@ -144,7 +153,10 @@ fn an_exception_trips_at_once_and_the_safe_state_is_refused_too() {
         ..Injection::default()
     };
     let (_server, reason) = tripped(injection, 200);
-    assert!(reason.contains("Modbus exception 2 (illegal data address)"), "{reason}");
+    assert!(
+        reason.contains("Modbus exception 2 (illegal data address)"),
+        "{reason}"
+    );
 }
 
 #[test]
@@ -177,7 +189,11 @@ fn a_late_reply_is_a_timeout_and_the_safe_state_gets_through_once_it_answers_aga
         }
     }
     let fault = fault.expect("tripped");
-    assert!(fault.reason.contains("no reply within 5 ms"), "{}", fault.reason);
+    assert!(
+        fault.reason.contains("no reply within 5 ms"),
+        "{}",
+        fault.reason
+    );
     let report = link.finish("end");
     assert!(report.errors.timeouts > 0);
     // Slow replies still arrive within the safe state's retries (1 s): the write lands.
@@ -188,11 +204,12 @@ fn a_late_reply_is_a_timeout_and_the_safe_state_gets_through_once_it_answers_aga
 #[test]
 fn the_stop_flag_and_a_drop_both_end_safe() {
     let (server, device) = server(Injection::default());
-    let flag = Arc::new(AtomicBool::new(false));
+    static FLAG: AtomicBool = AtomicBool::new(false);
+    let flag = &FLAG;
     let mut link = Link::open(
         device.clone(),
         LinkOptions {
-            stop: Some(flag.clone()),
+            stop: Some(flag),
             ..options(0.005)
         },
     )

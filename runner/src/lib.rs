@@ -1,11 +1,13 @@
 //! The airmotor runner: imports any FMI 2.0 / 3.0 co-simulation FMU and runs scenario files.
 //!
 //! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
-//! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
+//! (imported FMUs, devices through the hardware adapter) stepped by the [`master`] -> [`record`]ed
 //! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
 
 pub mod criteria;
 pub mod csv;
+#[cfg(feature = "hardware")]
+pub mod hardware;
 pub mod identify;
 pub mod import;
 pub mod master;

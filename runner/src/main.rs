@@ -8,7 +8,8 @@ use airmotor_runner::identify::spec::ModelSpec;
 use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Log};
 use airmotor_runner::record::write_atomic;
-use airmotor_runner::run::run_scenario;
+use airmotor_runner::run::run_scenario_with;
+use airmotor_runner::scenario::HardwareChoice;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
 use airmotor_runner::validate::predict::Mode;
 use anyhow::{Context, Result};
@@ -16,6 +17,10 @@ use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+
+#[cfg(feature = "hardware")]
+#[path = "cli/rig.rs"]
+mod rig;
 
 /// Import FMI co-simulation FMUs, run scenario files, identify and validate models.
 #[derive(Parser)]
@@ -128,6 +133,100 @@ enum Command {
         /// Output folder (default: `out/<scenario name>`).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace unit UNIT by the device described in DEVICE.toml (repeatable); the run is then
+        /// paced in real time at the experiment's step.
+        #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml")]
+        hardware: Vec<String>,
+        /// Run the devices' link threads SCHED_FIFO with memory locked (where the process may).
+        #[arg(long)]
+        realtime: bool,
+        /// Check the scenario, device files, register maps and connections, and say what a run
+        /// would do; write nothing and talk to no device.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// The rig emulator and the probe (Modbus TCP).
+    #[cfg(feature = "hardware")]
+    Rig {
+        #[command(subcommand)]
+        command: RigCommand,
+    },
+}
+
+#[cfg(feature = "hardware")]
+#[derive(Subcommand)]
+enum RigCommand {
+    /// Serve a plant FMU stepped in real time behind a Modbus TCP server laid out by a device
+    /// file (the same register map the adapter uses).
+    Serve {
+        /// The plant FMU (e.g. target/fmu/fmi3/AirMotor.fmu).
+        #[arg(long)]
+        fmu: PathBuf,
+        /// The device file whose register map to serve.
+        #[arg(long)]
+        device: PathBuf,
+        /// TCP port (0: any free port; the address is printed on the first line).
+        #[arg(long, default_value_t = 5020)]
+        port: u16,
+        /// Address to listen on.
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: String,
+        /// The plant's step in real time, s.
+        #[arg(long, default_value_t = 0.001)]
+        step: f64,
+        /// Stop after this many seconds (default: run until SIGINT / SIGTERM).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// A start value or parameter of the FMU, `NAME=VALUE` (repeatable).
+        #[arg(long = "start-value", value_name = "NAME=VALUE")]
+        start_values: Vec<String>,
+        /// Run the plant's loop SCHED_FIFO with memory locked.
+        #[arg(long)]
+        realtime: bool,
+        /// Print one line per write received (`write holding 0 850`).
+        #[arg(long)]
+        log_writes: bool,
+        /// Fault injection: answer every request after the N-th late by --delay-ms.
+        #[arg(long, value_name = "N")]
+        delay_after: Option<u64>,
+        /// Fault injection: how late, ms.
+        #[arg(long, default_value_t = 0.0)]
+        delay_ms: f64,
+        /// Fault injection: stop answering after N requests.
+        #[arg(long, value_name = "N")]
+        stop_after: Option<u64>,
+        /// Fault injection: close the connection on each request after the N-th.
+        #[arg(long, value_name = "N")]
+        drop_after: Option<u64>,
+        /// Fault injection: answer with --exception-code after N requests.
+        #[arg(long, value_name = "N")]
+        exception_after: Option<u64>,
+        /// Fault injection: the exception code.
+        #[arg(long, default_value_t = 4)]
+        exception_code: u8,
+    },
+    /// Time a device's requests: round trip median / p99 / max over N cycles.
+    Probe {
+        /// HOST:PORT (overrides the device file's connection).
+        address: String,
+        /// The device file.
+        #[arg(long)]
+        device: PathBuf,
+        /// Cycles to time.
+        #[arg(long, default_value_t = 1000)]
+        count: usize,
+        /// Time between cycles, ms (0: back to back).
+        #[arg(long, default_value_t = 0.0)]
+        interval_ms: f64,
+        /// Time the whole cycle, writing the safe values (default: only the reads).
+        #[arg(long)]
+        exchange: bool,
+        /// Per-request timeout, ms.
+        #[arg(long, default_value_t = 100.0)]
+        timeout_ms: f64,
+        /// Write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
 }
 
@@ -303,15 +402,71 @@ fn main() -> ExitCode {
             mode,
             output_file,
         } => predict(model, data, input, output, mode, output_file.as_deref()),
-        Command::Run { scenario, out } => {
+        Command::Run {
+            scenario,
+            out,
+            hardware,
+            realtime,
+            dry_run,
+        } => run(
+            scenario,
+            out.as_deref(),
+            hardware,
+            *realtime,
+            *dry_run,
+            log.clone(),
+        ),
+        #[cfg(feature = "hardware")]
+        Command::Rig { command } => rig::command(command, log.clone()),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(error) => {
+            // One line: the chain of causes, outermost first.
+            let text: Vec<String> = error.chain().map(|e| e.to_string()).collect();
+            eprintln!("error: {}", text.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// `airmotor run`.
+fn run(
+    scenario: &Path,
+    out: Option<&Path>,
+    hardware: &[String],
+    realtime: bool,
+    dry_run: bool,
+    log: Arc<Log>,
+) -> Result<u8> {
+    let mut choice = HardwareChoice {
+        swaps: Vec::new(),
+        realtime,
+    };
+    for h in hardware {
+        let (unit, device) = h
+            .split_once('=')
+            .with_context(|| format!("--hardware {h}: write UNIT=DEVICE.toml"))?;
+        choice
+            .swaps
+            .push((unit.trim().to_owned(), PathBuf::from(device.trim())));
+    }
+    if dry_run {
+        let text = airmotor_runner::run::dry_run(scenario, log, choice)
+            .with_context(|| format!("checking {}", scenario.display()))?;
+        print!("{text}");
+        return Ok(0);
+    }
+    {
+        {
             let stem = scenario
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scenario".into());
             let out = out
-                .clone()
+                .map(Path::to_owned)
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            run_scenario(scenario, &out, log.clone())
+            run_scenario_with(scenario, &out, log.clone(), choice)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;
@@ -324,6 +479,42 @@ fn main() -> ExitCode {
                     );
                     if let Some(t) = &s.outcome.terminated_by {
                         eprintln!("terminated early by {t}");
+                    }
+                    for h in &s.hardware {
+                        let d = &h.details;
+                        eprintln!(
+                            "{} ({}): {} slots, {} missed; lateness median {:.0} us, p99 {:.0} us, max {:.0} us; IO median {:.0} us; {}",
+                            h.unit,
+                            d["address"].as_str().unwrap_or("?"),
+                            d["slots"],
+                            d["misses"],
+                            d["lateness_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["p99"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["max"].as_f64().unwrap_or(f64::NAN),
+                            d["io_time_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["realtime"]["mode"].as_str().unwrap_or("?"),
+                        );
+                        let safe = &d["safe_state"];
+                        eprintln!(
+                            "{}: safe values {} ({}), read back {}",
+                            h.unit,
+                            if safe["written"] == true { "written" } else { "NOT confirmed" },
+                            safe["trigger"].as_str().unwrap_or("?"),
+                            match safe["read_back"].as_bool() {
+                                Some(true) => "equal",
+                                Some(false) => "DIFFERENT",
+                                None => "not done",
+                            }
+                        );
+                    }
+                    if let Some(i) = &s.invalid {
+                        eprintln!(
+                            "INVALID run: {} stopped it at t = {}: {}",
+                            i.unit,
+                            i.time.map_or("?".into(), |t| format!("{t}")),
+                            i.reason
+                        );
+                        return stopped_code();
                     }
                     for m in s.identify.values() {
                         eprintln!(
@@ -344,14 +535,14 @@ fn main() -> ExitCode {
                     if s.passed { 0 } else { 1 }
                 })
         }
-    };
-    match result {
-        Ok(code) => ExitCode::from(code),
-        Err(error) => {
-            // One line: the chain of causes, outermost first.
-            let text: Vec<String> = error.chain().map(|e| e.to_string()).collect();
-            eprintln!("error: {}", text.join(": "));
-            ExitCode::from(2)
-        }
     }
+}
+
+/// Exit status of a run a device stopped: 128 + the signal for a stop signal, else 1.
+fn stopped_code() -> u8 {
+    #[cfg(feature = "hardware")]
+    if let Some(signal) = airmotor_runner::hardware::stop_signal() {
+        return 128 + signal as u8;
+    }
+    1
 }

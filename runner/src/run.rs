@@ -9,7 +9,8 @@ use crate::import::{Log, Status};
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::{CsvSink, write_atomic};
 use crate::scenario::IdentifySpec;
-use crate::scenario::{Loader, Scenario, ScenarioError};
+use crate::scenario::{HardwareChoice, Loader, Scenario, ScenarioError};
+use crate::unit::UnitReport;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -49,12 +50,18 @@ pub enum RunError {
 pub struct UnitSummary {
     /// Unit name.
     pub name: String,
-    /// The `.fmu` as written in the scenario.
-    pub fmu: String,
+    /// The `.fmu` as written in the scenario (None for a device).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fmu: Option<String>,
+    /// The device file of a hardware unit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<String>,
     /// `2.0` or `3.0`.
-    pub fmi_version: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fmi_version: Option<String>,
     /// The model's name.
-    pub model_name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_name: Option<String>,
 }
 
 /// Counts of the units' log messages by status.
@@ -97,6 +104,29 @@ pub struct Summary {
     pub criteria: Vec<CriterionResult>,
     /// Whether every criterion passed.
     pub passed: bool,
+    /// False when a device stopped the run (a fault or a stop signal): the rows up to the stop
+    /// are kept, but identification and criteria are not run on them.
+    pub valid: bool,
+    /// Why the run is not valid: the unit, the reason and the scenario time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub invalid: Option<Invalid>,
+    /// The hardware units' timing, requests, faults and safe state.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub hardware: Vec<UnitReport>,
+    /// Parameters and start values of units swapped for devices, not applied.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ignored: Vec<String>,
+}
+
+/// Why a run is not valid.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Invalid {
+    /// The unit that stopped it.
+    pub unit: String,
+    /// Why.
+    pub reason: String,
+    /// Scenario time, s.
+    pub time: Option<f64>,
 }
 
 /// A finished run: its summary and the recorded rows (time first).
@@ -109,9 +139,76 @@ pub struct Finished {
 
 /// Loads, runs and records a scenario into `out_dir`.
 pub fn run_scenario(file: &Path, out_dir: &Path, log: Arc<Log>) -> Result<Finished, RunError> {
+    run_scenario_with(file, out_dir, log, HardwareChoice::default())
+}
+
+/// Like [`run_scenario`], with units swapped for devices (`--hardware UNIT=DEVICE.toml`).
+pub fn run_scenario_with(
+    file: &Path,
+    out_dir: &Path,
+    log: Arc<Log>,
+    hardware: HardwareChoice,
+) -> Result<Finished, RunError> {
     let (loader, spec) = Loader::read(file)?;
-    let scenario = loader.load(spec, log.clone(), false)?;
+    let scenario = loader
+        .with_hardware(hardware)
+        .load(spec, log.clone(), false)?;
     run_loaded(scenario, out_dir, "results.csv")
+}
+
+/// Checks a scenario (its units, device files and register maps against the variables, the
+/// connections and the plan) without running it, writing anything, or talking to a device;
+/// returns what a run would do, in words.
+pub fn dry_run(file: &Path, log: Arc<Log>, hardware: HardwareChoice) -> Result<String, RunError> {
+    let (loader, spec) = Loader::read(file)?;
+    let mut scenario = loader.with_hardware(hardware).load(spec, log, false)?;
+    let record: Vec<_> = scenario.record.iter().map(|(_, p)| *p).collect();
+    let drives = std::mem::take(&mut scenario.drives);
+    let plan = Plan::new(
+        &scenario.units,
+        &scenario.connections,
+        drives,
+        &record,
+        *scenario.spec.record.decimation.get_ref(),
+        scenario.grid,
+        scenario.spec.experiment.algorithm,
+    )?;
+    let g = scenario.grid;
+    let mut text = format!(
+        "{}: {} units, {} connections, {} steps of {} s from {} to {}, stepped in the order {}\n",
+        scenario.file.display(),
+        scenario.units.len(),
+        scenario.connections.len(),
+        g.steps(),
+        g.step,
+        g.start,
+        g.stop,
+        plan.order()
+            .iter()
+            .map(|&u| scenario.units[u].name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for (_, description) in &scenario.hardware {
+        text.push_str(description);
+    }
+    for name in &scenario.ignored {
+        text.push_str(&format!("not applied to the device: {name}\n"));
+    }
+    text.push_str(&format!(
+        "records {} columns: {}\n",
+        scenario.record.len(),
+        scenario
+            .record
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    if !scenario.hardware.is_empty() {
+        text.push_str("dry run: nothing was connected to, written or recorded\n");
+    }
+    Ok(text)
 }
 
 /// Runs a loaded scenario, writing `results` and `summary.json` into `out_dir`.
@@ -140,10 +237,25 @@ pub fn run_loaded(
         move |source| RunError::Io { path, source }
     };
     let mut sink = CsvSink::create(&csv_path, &columns, true).map_err(io(&csv_path))?;
+    #[cfg(feature = "hardware")]
+    if !scenario.hardware.is_empty() {
+        // Ctrl-C and SIGTERM then reach the devices' link threads, which go safe.
+        crate::hardware::install_stop_handler();
+    }
     let outcome = plan.run(&mut scenario.units, &scenario.start_values, &mut sink);
     // Rows recorded before a failure are still worth keeping: commit, then report.
     let rows = sink.commit().map_err(io(&csv_path))?.unwrap_or_default();
     let outcome = outcome?;
+    let reports: Vec<UnitReport> = scenario
+        .units
+        .iter_mut()
+        .filter_map(|u| u.report())
+        .collect();
+    let invalid = reports.iter().find(|r| !r.valid).map(|r| Invalid {
+        unit: r.unit.clone(),
+        reason: r.reason.clone().unwrap_or_default(),
+        time: r.time,
+    });
     let records = scenario.log.records();
     let log = LogCounts {
         warnings: records
@@ -162,15 +274,16 @@ pub fn run_loaded(
             .spec
             .units
             .iter()
-            .zip(&scenario.fmus)
-            .map(|(u, f)| UnitSummary {
+            .zip(scenario.fmus.iter().zip(&scenario.devices))
+            .map(|(u, (f, device))| UnitSummary {
                 name: u.name.get_ref().clone(),
-                fmu: u.fmu.get_ref().clone(),
-                fmi_version: match f.description.fmi_version {
+                fmu: f.as_ref().and(u.fmu.as_ref()).map(|p| p.get_ref().clone()),
+                hardware: device.as_ref().map(|d| d.display().to_string()),
+                fmi_version: f.as_ref().map(|f| match f.description.fmi_version {
                     model_description::FmiVersion::Fmi2 => "2.0".into(),
                     model_description::FmiVersion::Fmi3 => "3.0".into(),
-                },
-                model_name: f.description.model_name.clone(),
+                }),
+                model_name: f.as_ref().map(|f| f.description.model_name.clone()),
             })
             .collect(),
         experiment: [scenario.grid.start, scenario.grid.stop, scenario.grid.step],
@@ -187,9 +300,20 @@ pub fn run_loaded(
         identify: BTreeMap::new(),
         order_selection: Vec::new(),
         criteria: Vec::new(),
-        passed: true,
+        passed: invalid.is_none(),
+        valid: invalid.is_none(),
+        invalid,
+        hardware: reports,
+        ignored: scenario.ignored.clone(),
     };
     let mut summary = summary;
+    if !summary.valid {
+        // A device stopped the run: the rows are kept, but they are not the experiment.
+        let json_path = out_dir.join("summary.json");
+        let json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
+        write_atomic(&json_path, &json).map_err(io(&json_path))?;
+        return Ok(Finished { summary, rows });
+    }
     for spec in &scenario.spec.identify {
         let (models, tables) = identify(spec, &summary.columns, &rows)?;
         for m in models {

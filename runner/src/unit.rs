@@ -1,6 +1,6 @@
-//! The `Unit` contract the master steps: anything with typed ports that advances in time
-//! (an imported FMU here; the hardware adapter later takes a unit's place without touching
-//! the master). [`FmuUnit`] implements it for an imported FMU.
+//! The `Unit` contract the master steps: anything with typed ports that advances in time.
+//! [`FmuUnit`] implements it for an imported FMU; the hardware adapter
+//! (`crate::hardware::HardwareUnit`) takes a unit's place without touching the master.
 
 use crate::import::{Fmu, ImportError, Instance, Log, StepOutcome};
 use model_description::{Causality, FmiVersion, VariableType};
@@ -98,6 +98,32 @@ pub trait Unit {
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, UnitError>;
     /// Ends the run.
     fn terminate(&mut self) -> Result<(), UnitError>;
+    /// Ports recorded even when `[record]` lists others (the hardware adapter's per-cycle
+    /// timing columns).
+    fn always_recorded(&self) -> Vec<usize> {
+        Vec::new()
+    }
+    /// What the unit adds to the summary after the run (the hardware adapter's timing, faults
+    /// and safe state); None for a plain FMU.
+    fn report(&mut self) -> Option<UnitReport> {
+        None
+    }
+}
+
+/// A unit's own account of a run, for summary.json.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct UnitReport {
+    /// The unit.
+    pub unit: String,
+    /// False when the unit stopped the run on a fault or a stop signal: its rows are then not
+    /// an experiment's result.
+    pub valid: bool,
+    /// Why it is not valid.
+    pub reason: Option<String>,
+    /// Scenario time of the stop, s.
+    pub time: Option<f64>,
+    /// Everything else the unit records (timing, requests, safe state).
+    pub details: serde_json::Value,
 }
 
 /// Ports grouped by type with their value references, for one bulk call per type.

@@ -49,7 +49,11 @@ pub struct UnitSpec {
     /// Name used in connections and records.
     pub name: Spanned<String>,
     /// The `.fmu`, relative to the scenario file.
-    pub fmu: Spanned<String>,
+    #[serde(default)]
+    pub fmu: Option<Spanned<String>>,
+    /// A device file (the hardware adapter), relative to the scenario file, instead of `fmu`.
+    #[serde(default)]
+    pub hardware: Option<Spanned<String>>,
     /// Parameter values, by variable name.
     #[serde(default)]
     pub parameters: Values,
@@ -174,8 +178,14 @@ pub struct Scenario {
     pub file: PathBuf,
     /// What the file says.
     pub spec: ScenarioFile,
-    /// Loaded FMUs, one per unit (kept alive with their instances).
-    pub fmus: Vec<Fmu>,
+    /// Loaded FMUs, one per unit (kept alive with their instances); None for a device.
+    pub fmus: Vec<Option<Fmu>>,
+    /// Per unit, the device file when the unit is hardware.
+    pub devices: Vec<Option<PathBuf>>,
+    /// Per hardware unit: its index and what a dry run says of it.
+    pub hardware: Vec<(usize, String)>,
+    /// Parameters and start values of FMU units swapped for devices, not applied (`unit.variable`).
+    pub ignored: Vec<String>,
     /// The units, in declaration order.
     pub units: Vec<Box<dyn Unit>>,
     /// Start values per unit.
@@ -230,10 +240,20 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
         .map(|(_, c)| c)
 }
 
+/// Devices that take the place of units (`--hardware UNIT=DEVICE.toml`) and how they run.
+#[derive(Debug, Clone, Default)]
+pub struct HardwareChoice {
+    /// Unit name and device file (relative to the working directory).
+    pub swaps: Vec<(String, PathBuf)>,
+    /// SCHED_FIFO and locked memory for the link threads.
+    pub realtime: bool,
+}
+
 /// Reads and checks a scenario, then imports and instantiates its units.
 pub struct Loader<'a> {
     file: &'a Path,
     text: String,
+    hardware: HardwareChoice,
 }
 
 impl<'a> Loader<'a> {
@@ -255,12 +275,63 @@ impl<'a> Loader<'a> {
             column: 1,
             message: format!("cannot read: {e}"),
         })?;
-        let loader = Loader { file, text };
+        let loader = Loader {
+            file,
+            text,
+            hardware: HardwareChoice::default(),
+        };
         let spec: ScenarioFile = toml::from_str(&loader.text).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             loader.error(span, e.message().to_owned())
         })?;
         Ok((loader, spec))
+    }
+
+    /// Swaps units for devices and sets how devices run.
+    pub fn with_hardware(mut self, hardware: HardwareChoice) -> Self {
+        self.hardware = hardware;
+        self
+    }
+
+    /// The hardware unit `name` for `device` (`at`: where to point an error).
+    #[cfg(feature = "hardware")]
+    fn device_unit(
+        &self,
+        name: &str,
+        device: &Path,
+        at: std::ops::Range<usize>,
+        grid: &TimeGrid,
+    ) -> Result<(Box<dyn Unit>, String), ScenarioError> {
+        let unit =
+            crate::hardware::HardwareUnit::new(name, device, grid.step, self.hardware.realtime)
+                .map_err(|e| self.error(at.clone(), format!("unit `{name}`: {e}")))?;
+        for p in &unit.ports()[..unit.ports().len() - crate::hardware::TIMING_PORTS.len()] {
+            if crate::hardware::TIMING_PORTS
+                .iter()
+                .any(|(n, _, _)| *n == p.name)
+            {
+                return Err(self.error(
+                    at,
+                    format!("unit `{name}`: signal `{}` is a name the adapter uses for its timing columns; rename it", p.name),
+                ));
+            }
+        }
+        let text = crate::hardware::describe(name, unit.device(), grid.step);
+        Ok((Box::new(unit), text))
+    }
+
+    #[cfg(not(feature = "hardware"))]
+    fn device_unit(
+        &self,
+        name: &str,
+        _device: &Path,
+        at: std::ops::Range<usize>,
+        _grid: &TimeGrid,
+    ) -> Result<(Box<dyn Unit>, String), ScenarioError> {
+        Err(self.error(
+            at,
+            format!("unit `{name}` is hardware, but this airmotor was built without the `hardware` feature"),
+        ))
     }
 
     /// Resolves `unit.variable` against the units, with a suggestion when it is unknown.
@@ -382,7 +453,21 @@ impl<'a> Loader<'a> {
         if spec.units.is_empty() {
             return Err(self.error(0..0, "the scenario has no [[unit]]"));
         }
+        for (name, _) in &self.hardware.swaps {
+            if !spec.units.iter().any(|u| u.name.get_ref() == name) {
+                let hint = closest(name, spec.units.iter().map(|u| u.name.get_ref().as_str()))
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                return Err(self.error(
+                    0..0,
+                    format!("--hardware {name}=...: the scenario has no unit `{name}`{hint}"),
+                ));
+            }
+        }
         let mut fmus = Vec::new();
+        let mut devices = Vec::new();
+        let mut hardware = Vec::new();
+        let mut ignored = Vec::new();
         let mut units: Vec<Box<dyn Unit>> = Vec::new();
         for (i, u) in spec.units.iter().enumerate() {
             if spec.units[..i]
@@ -394,11 +479,59 @@ impl<'a> Loader<'a> {
                     format!("name = \"{}\": two units have this name", u.name.get_ref()),
                 ));
             }
-            let path = base.join(u.fmu.get_ref());
+            let swap = self
+                .hardware
+                .swaps
+                .iter()
+                .find(|(n, _)| n == u.name.get_ref())
+                .map(|(_, d)| d.clone());
+            let device = match (&swap, &u.hardware, &u.fmu) {
+                (Some(d), _, _) => Some(d.clone()),
+                (None, Some(h), None) => Some(base.join(h.get_ref())),
+                (None, Some(h), Some(_)) => {
+                    return Err(self.error(
+                        h.span(),
+                        format!(
+                            "unit `{}`: give `fmu` or `hardware`, not both",
+                            u.name.get_ref()
+                        ),
+                    ));
+                }
+                (None, None, None) => {
+                    return Err(self.error(
+                        u.name.span(),
+                        format!(
+                            "unit `{}`: give `fmu = \"PATH.fmu\"` or `hardware = \"DEVICE.toml\"`",
+                            u.name.get_ref()
+                        ),
+                    ));
+                }
+                (None, None, Some(_)) => None,
+            };
+            if let Some(device) = device {
+                let at = u.hardware.as_ref().map_or(u.name.span(), Spanned::span);
+                let (unit, text) = self.device_unit(u.name.get_ref(), &device, at, &grid)?;
+                if swap.is_some() {
+                    for table in [&u.parameters, &u.start] {
+                        ignored.extend(
+                            table
+                                .keys()
+                                .map(|k| format!("{}.{}", u.name.get_ref(), k.get_ref())),
+                        );
+                    }
+                }
+                hardware.push((units.len(), text));
+                units.push(unit);
+                fmus.push(None);
+                devices.push(Some(device));
+                continue;
+            }
+            let fmu_path = u.fmu.as_ref().expect("an FMU unit");
+            let path = base.join(fmu_path.get_ref());
             let fmu = Fmu::open(&path).map_err(|err| {
                 self.error(
-                    u.fmu.span(),
-                    format!("fmu = \"{}\": {err}", u.fmu.get_ref()),
+                    fmu_path.span(),
+                    format!("fmu = \"{}\": {err}", fmu_path.get_ref()),
                 )
             })?;
             let unit =
@@ -406,12 +539,21 @@ impl<'a> Loader<'a> {
                     self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
                 })?;
             units.push(Box::new(unit));
-            fmus.push(fmu);
+            fmus.push(Some(fmu));
+            devices.push(None);
         }
         let mut start_values = Vec::new();
         for (u, unit_spec) in spec.units.iter().enumerate() {
             let mut values = Vec::new();
+            let swapped = self
+                .hardware
+                .swaps
+                .iter()
+                .any(|(n, _)| n == unit_spec.name.get_ref());
             for table in [&unit_spec.parameters, &unit_spec.start] {
+                if swapped {
+                    break;
+                }
                 for (name, value) in table {
                     values.push(self.start_value(
                         units[u].as_ref(),
@@ -526,6 +668,15 @@ impl<'a> Loader<'a> {
                 record.push((v.get_ref().clone(), self.port(&units, v, "variables")?));
             }
         }
+        // The hardware adapter's timing columns are recorded whatever [record] lists.
+        for (u, unit) in units.iter().enumerate() {
+            for p in unit.always_recorded() {
+                let port = PortRef { unit: u, port: p };
+                if !record.iter().any(|(_, r)| *r == port) {
+                    record.push((format!("{}.{}", unit.name(), unit.ports()[p].name), port));
+                }
+            }
+        }
         for identify in &spec.identify {
             for column in [&identify.input, &identify.output] {
                 if !record.iter().any(|(name, _)| name == column.get_ref()) {
@@ -555,6 +706,9 @@ impl<'a> Loader<'a> {
             file: self.file.to_owned(),
             spec,
             fmus,
+            devices,
+            hardware,
+            ignored,
             units,
             start_values,
             connections,
