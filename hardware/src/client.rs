@@ -124,6 +124,11 @@ impl Client {
         self.timeout
     }
 
+    /// Sets the per-request timeout.
+    pub fn set_timeout(&mut self, timeout: Duration) {
+        self.timeout = timeout;
+    }
+
     /// Whether a connection is open.
     pub fn is_connected(&self) -> bool {
         self.ctx.is_some()

@@ -682,15 +682,19 @@ fn check(c: &Checker<'_>, spec: DeviceFile) -> Result<Device, DeviceError> {
             .iter()
             .find(|(t, a, b, _)| *t == table && u32::from(address) < *b && end > *a)
         {
+            let span = |a: u32, b: u32| {
+                if b == a + 1 {
+                    format!("{} {a}", table.name())
+                } else {
+                    format!("{} {a}..{}", table.name(), b - 1)
+                }
+            };
             return Err(c.error(
                 s.address.span(),
                 format!(
-                    "signal `{name}`: {} {}..{} overlaps `{other}` ({} {a}..{})",
-                    table.name(),
-                    address,
-                    end - 1,
-                    table.name(),
-                    b - 1
+                    "signal `{name}`: {} overlaps `{other}` ({})",
+                    span(u32::from(address), end),
+                    span(*a, *b)
                 ),
             ));
         }
@@ -825,7 +829,9 @@ word_order = "cdab"
         );
         let e = error(&GOOD.replace("address = 1", "address = 0"));
         assert!(
-            e.contains("dev.toml:19:11: signal `adc_speed`: holding 0..0 overlaps `valve_command`"),
+            e.contains(
+                "dev.toml:19:11: signal `adc_speed`: holding 0 overlaps `valve_command` (holding 0)"
+            ),
             "{e}"
         );
         let e = error(&GOOD.replace("table = \"input\"", "table = \"holding\""));

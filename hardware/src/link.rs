@@ -302,6 +302,9 @@ fn safe_frame(device: &Device, plan: &IoPlan) -> (Frame, BTreeMap<String, f64>) 
     (frame, named)
 }
 
+/// How long the safe state waits for each reply (at least; the cycle's timeout if longer).
+const SAFE_REPLY_TIMEOUT: Duration = Duration::from_millis(250);
+
 /// Writes the safe values, retrying for the device's `retry_ms`, then reads them back.
 fn make_safe(
     device: &Device,
@@ -328,6 +331,15 @@ fn make_safe(
         return report;
     }
     let mut scratch = frame.clone();
+    // A slow reply is still an acknowledgement here: wait longer than a cycle would.
+    let cycle_timeout = client.timeout();
+    client.set_timeout(
+        cycle_timeout
+            .max(SAFE_REPLY_TIMEOUT)
+            .min(Duration::from_secs_f64(
+                device.safe_state.retry_ms.max(1.0) / 1000.0,
+            )),
+    );
     loop {
         report.attempts += 1;
         let left = Duration::from_nanos((give_up - now_ns()).max(1_000_000) as u64);
@@ -350,6 +362,20 @@ fn make_safe(
         }
     }
     report.took_ms = (now_ns() - started) as f64 / 1e6;
+    let report = read_back(device, plan, client, &frame, report, normal_end);
+    client.set_timeout(cycle_timeout);
+    report
+}
+
+/// Reads the safe values back and, at a normal end, disarms the watchdog.
+fn read_back(
+    device: &Device,
+    plan: &IoPlan,
+    client: &mut Client,
+    frame: &Frame,
+    mut report: SafeReport,
+    normal_end: bool,
+) -> SafeReport {
     if report.written && device.safe_state.read_back {
         let mut ok = true;
         for (w, b) in plan.write_blocks.iter().enumerate() {

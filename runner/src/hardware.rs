@@ -18,8 +18,6 @@ use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
-pub use airmotor_hardware::device::DeviceError;
-
 /// The per-cycle timing ports every hardware unit adds after its signals.
 pub const TIMING_PORTS: [(&str, &str, &str); 3] = [
     (
@@ -69,6 +67,18 @@ pub fn stop_signal() -> Option<i32> {
     }
 }
 
+/// Points `device` at `address` (`host:port`, IPv6 in brackets).
+pub fn set_address(device: &mut Device, address: &str) -> Result<(), String> {
+    let (host, port) = address
+        .rsplit_once(':')
+        .ok_or_else(|| format!("{address}: write HOST:PORT"))?;
+    device.host = host.trim_matches(['[', ']']).to_owned();
+    device.port = port
+        .parse()
+        .map_err(|_| format!("{address}: {port} is not a port number"))?;
+    Ok(())
+}
+
 /// Where each port's value lives.
 #[derive(Debug, Clone, Copy)]
 enum Slot {
@@ -104,15 +114,19 @@ fn kind(ty: DataType) -> PortType {
 }
 
 impl HardwareUnit {
-    /// The unit `name` for the device file `file`, for a run with period `period` s; nothing
-    /// talks to the device until initialisation.
+    /// The unit `name` for the device file `file` (at `address`, `host:port`, when given),
+    /// for a run with period `period` s; nothing talks to the device until initialisation.
     pub fn new(
         name: &str,
         file: &Path,
+        address: Option<&str>,
         period: f64,
         realtime: bool,
-    ) -> Result<HardwareUnit, DeviceError> {
-        let device = Device::load(file)?;
+    ) -> Result<HardwareUnit, String> {
+        let mut device = Device::load(file).map_err(|e| e.to_string())?;
+        if let Some(a) = address {
+            set_address(&mut device, a)?;
+        }
         Ok(HardwareUnit::from_device(
             name,
             Arc::new(device),

@@ -133,10 +133,13 @@ enum Command {
         /// Output folder (default: `out/<scenario name>`).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Replace unit UNIT by the device described in DEVICE.toml (repeatable); the run is then
-        /// paced in real time at the experiment's step.
-        #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml")]
+        /// Replace unit UNIT by the device described in DEVICE.toml, at HOST:PORT when given
+        /// (repeatable); the run is then paced in real time at the experiment's step.
+        #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml[@HOST:PORT]")]
         hardware: Vec<String>,
+        /// Stop the experiment at T s instead of the scenario's stop time (a shortened run).
+        #[arg(long, value_name = "T")]
+        stop_time: Option<f64>,
         /// Run the devices' link threads SCHED_FIFO with memory locked (where the process may).
         #[arg(long)]
         realtime: bool,
@@ -406,14 +409,15 @@ fn main() -> ExitCode {
             scenario,
             out,
             hardware,
+            stop_time,
             realtime,
             dry_run,
         } => run(
             scenario,
             out.as_deref(),
             hardware,
-            *realtime,
-            *dry_run,
+            (*realtime, *dry_run),
+            *stop_time,
             log.clone(),
         ),
         #[cfg(feature = "hardware")]
@@ -422,8 +426,14 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(error) => {
-            // One line: the chain of causes, outermost first.
-            let text: Vec<String> = error.chain().map(|e| e.to_string()).collect();
+            // One line: the chain of causes, outermost first (a cause an outer message
+            // already ends with is not repeated).
+            let mut text: Vec<String> = Vec::new();
+            for cause in error.chain().map(|e| e.to_string()) {
+                if !text.last().is_some_and(|outer| outer.ends_with(&cause)) {
+                    text.push(cause);
+                }
+            }
             eprintln!("error: {}", text.join(": "));
             ExitCode::from(2)
         }
@@ -435,24 +445,30 @@ fn run(
     scenario: &Path,
     out: Option<&Path>,
     hardware: &[String],
-    realtime: bool,
-    dry_run: bool,
+    (realtime, dry_run): (bool, bool),
+    stop_time: Option<f64>,
     log: Arc<Log>,
 ) -> Result<u8> {
     let mut choice = HardwareChoice {
-        swaps: Vec::new(),
         realtime,
+        ..HardwareChoice::default()
     };
     for h in hardware {
         let (unit, device) = h
             .split_once('=')
-            .with_context(|| format!("--hardware {h}: write UNIT=DEVICE.toml"))?;
-        choice
-            .swaps
-            .push((unit.trim().to_owned(), PathBuf::from(device.trim())));
+            .with_context(|| format!("--hardware {h}: write UNIT=DEVICE.toml[@HOST:PORT]"))?;
+        let unit = unit.trim().to_owned();
+        let (device, address) = match device.rsplit_once('@') {
+            Some((d, a)) => (d, Some(a)),
+            None => (device, None),
+        };
+        if let Some(a) = address {
+            choice.addresses.push((unit.clone(), a.trim().to_owned()));
+        }
+        choice.swaps.push((unit, PathBuf::from(device.trim())));
     }
     if dry_run {
-        let text = airmotor_runner::run::dry_run(scenario, log, choice)
+        let text = airmotor_runner::run::dry_run(scenario, log, choice, stop_time)
             .with_context(|| format!("checking {}", scenario.display()))?;
         print!("{text}");
         return Ok(0);
@@ -466,7 +482,7 @@ fn run(
             let out = out
                 .map(Path::to_owned)
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            run_scenario_with(scenario, &out, log.clone(), choice)
+            run_scenario_with(scenario, &out, log.clone(), choice, stop_time)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;

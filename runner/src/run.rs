@@ -9,7 +9,7 @@ use crate::import::{Log, Status};
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::{CsvSink, write_atomic};
 use crate::scenario::IdentifySpec;
-use crate::scenario::{HardwareChoice, Loader, Scenario, ScenarioError};
+use crate::scenario::{HardwareChoice, Loader, Scenario, ScenarioError, ScenarioFile};
 use crate::unit::UnitReport;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -139,17 +139,28 @@ pub struct Finished {
 
 /// Loads, runs and records a scenario into `out_dir`.
 pub fn run_scenario(file: &Path, out_dir: &Path, log: Arc<Log>) -> Result<Finished, RunError> {
-    run_scenario_with(file, out_dir, log, HardwareChoice::default())
+    run_scenario_with(file, out_dir, log, HardwareChoice::default(), None)
 }
 
-/// Like [`run_scenario`], with units swapped for devices (`--hardware UNIT=DEVICE.toml`).
+/// Reads a scenario, with the stop time overridden when given.
+fn read(file: &Path, stop_time: Option<f64>) -> Result<(Loader<'_>, ScenarioFile), RunError> {
+    let (loader, mut spec) = Loader::read(file)?;
+    if let Some(t) = stop_time {
+        spec.experiment.stop = t;
+    }
+    Ok((loader, spec))
+}
+
+/// Like [`run_scenario`], with units swapped for devices (`--hardware UNIT=DEVICE.toml`) and
+/// the stop time overridden when given.
 pub fn run_scenario_with(
     file: &Path,
     out_dir: &Path,
     log: Arc<Log>,
     hardware: HardwareChoice,
+    stop_time: Option<f64>,
 ) -> Result<Finished, RunError> {
-    let (loader, spec) = Loader::read(file)?;
+    let (loader, spec) = read(file, stop_time)?;
     let scenario = loader
         .with_hardware(hardware)
         .load(spec, log.clone(), false)?;
@@ -159,8 +170,13 @@ pub fn run_scenario_with(
 /// Checks a scenario (its units, device files and register maps against the variables, the
 /// connections and the plan) without running it, writing anything, or talking to a device;
 /// returns what a run would do, in words.
-pub fn dry_run(file: &Path, log: Arc<Log>, hardware: HardwareChoice) -> Result<String, RunError> {
-    let (loader, spec) = Loader::read(file)?;
+pub fn dry_run(
+    file: &Path,
+    log: Arc<Log>,
+    hardware: HardwareChoice,
+    stop_time: Option<f64>,
+) -> Result<String, RunError> {
+    let (loader, spec) = read(file, stop_time)?;
     let mut scenario = loader.with_hardware(hardware).load(spec, log, false)?;
     let record: Vec<_> = scenario.record.iter().map(|(_, p)| *p).collect();
     let drives = std::mem::take(&mut scenario.drives);

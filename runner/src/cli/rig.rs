@@ -5,7 +5,7 @@ use crate::RigCommand;
 use airmotor_hardware::device::Device;
 use airmotor_hardware::probe::probe;
 use airmotor_hardware::server::{Image, Injection, Server, emulate};
-use airmotor_runner::hardware::{UnitPlant, install_stop_handler};
+use airmotor_runner::hardware::{UnitPlant, install_stop_handler, set_address};
 use airmotor_runner::import::{Fmu, Log};
 use airmotor_runner::record::write_atomic;
 use airmotor_runner::unit::{FmuUnit, PortType, Unit, Value};
@@ -69,13 +69,7 @@ pub fn command(command: &RigCommand, log: Arc<Log>) -> Result<u8> {
             json,
         } => {
             let mut d = Device::load(device)?;
-            let (host, port) = address
-                .rsplit_once(':')
-                .with_context(|| format!("{address}: write HOST:PORT"))?;
-            d.host = host.trim_matches(['[', ']']).to_owned();
-            d.port = port
-                .parse()
-                .with_context(|| format!("{address}: {port} is not a port number"))?;
+            set_address(&mut d, address).map_err(anyhow::Error::msg)?;
             let report = probe(
                 &d,
                 *count,

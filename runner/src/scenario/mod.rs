@@ -240,11 +240,14 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
         .map(|(_, c)| c)
 }
 
-/// Devices that take the place of units (`--hardware UNIT=DEVICE.toml`) and how they run.
+/// Devices that take the place of units (`--hardware UNIT=DEVICE.toml[@HOST:PORT]`) and how
+/// they run.
 #[derive(Debug, Clone, Default)]
 pub struct HardwareChoice {
     /// Unit name and device file (relative to the working directory).
     pub swaps: Vec<(String, PathBuf)>,
+    /// Per unit, `host:port` instead of the device file's (the same register map elsewhere).
+    pub addresses: Vec<(String, String)>,
     /// SCHED_FIFO and locked memory for the link threads.
     pub realtime: bool,
 }
@@ -302,9 +305,20 @@ impl<'a> Loader<'a> {
         at: std::ops::Range<usize>,
         grid: &TimeGrid,
     ) -> Result<(Box<dyn Unit>, String), ScenarioError> {
-        let unit =
-            crate::hardware::HardwareUnit::new(name, device, grid.step, self.hardware.realtime)
-                .map_err(|e| self.error(at.clone(), format!("unit `{name}`: {e}")))?;
+        let address = self
+            .hardware
+            .addresses
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, a)| a.as_str());
+        let unit = crate::hardware::HardwareUnit::new(
+            name,
+            device,
+            address,
+            grid.step,
+            self.hardware.realtime,
+        )
+        .map_err(|e| self.error(at.clone(), format!("unit `{name}`: {e}")))?;
         for p in &unit.ports()[..unit.ports().len() - crate::hardware::TIMING_PORTS.len()] {
             if crate::hardware::TIMING_PORTS
                 .iter()
