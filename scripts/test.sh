@@ -1,13 +1,28 @@
 #!/usr/bin/env bash
 # The project's test command (the README's): formatting, the six packaged FMUs, the committed
 # modelDescription files, every Rust test (including the end-to-end tests that load the
-# packaged FMUs), clippy, and the FMPy gate (tests/python) in a pinned virtualenv at .venv.
+# packaged FMUs and the hardware adapter's tests against libmodbus and mbpoll), clippy, and the
+# Python peers (tests/python: FMPy, pymodbus, ...) in a pinned virtualenv at .venv.
 # Needs only the Rust toolchain, a C compiler and Python 3.11 with pip; pip reaches PyPI the
-# first time and whenever tests/python/requirements.txt changes.
+# first time and whenever tests/python/requirements.txt changes, and apt-get installs Debian's
+# libmodbus-dev and mbpoll when they are missing.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 step() { printf '\n==> %s\n' "$*"; }
+
+# --- Debian packages the hardware tests need ------------------------------------------------------
+# libmodbus-dev: the C Modbus server the adapter is tested against (tests/modbus/server.c);
+# mbpoll: a third-party Modbus client run against `airmotor rig serve`.
+MISSING=()
+[[ -f /usr/include/modbus/modbus.h ]] || MISSING+=(libmodbus-dev)
+command -v mbpoll >/dev/null || MISSING+=(mbpoll)
+if (( ${#MISSING[@]} )); then
+    step "installing ${MISSING[*]} (apt-get)"
+    SUDO=$([[ $(id -u) -eq 0 ]] || echo sudo)
+    $SUDO apt-get update -qq >/dev/null
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${MISSING[@]}" >/dev/null
+fi
 
 # --- Python virtualenv from the pinned requirements -------------------------------------------
 REQUIREMENTS=tests/python/requirements.txt
