@@ -93,7 +93,9 @@ variables = ["plant.valve_command", "plant.adc_speed"]
 
 
 def hil(airmotor: Path, server: Path, device: Path, scen: Path, realtime: bool, tmp: Path) -> dict:
-    proc, port = start([str(server), "--port", "0", "--quiet", "--set", "holding", "1", "800"])
+    # Under SCHED_FIFO the server (the device's side) is real-time too, one priority below.
+    chrt = ["chrt", "-f", "70"] if realtime else []
+    proc, port = start(chrt + [str(server), "--port", "0", "--quiet", "--set", "holding", "1", "800"])
     try:
         out = tmp / f"out_{scen.stem}_{'fifo' if realtime else 'other'}"
         args = [str(airmotor), "run", str(scen), "--hardware", f"plant={device}@127.0.0.1:{port}",
@@ -174,7 +176,8 @@ def section(res: dict) -> list[str]:
         "(127.0.0.1), against Debian's libmodbus 3.1.6 server (`tests/modbus/server.c`, -O2) unless",
         "said otherwise. Lateness is wake-up time minus the absolute deadline; a miss is a slot",
         "whose exchange was late past the next deadline, skipped, or had no new command. The",
-        "run's fault policy was loosened so that it measures instead of stopping.",
+        "run's fault policy was loosened so that it measures instead of stopping. Under SCHED_FIFO",
+        "the link thread runs at priority 80, the master's thread at 79 and the server at 70.",
         "",
         "### Machine and session",
         "",

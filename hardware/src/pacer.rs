@@ -61,10 +61,16 @@ pub const FIFO_PRIORITY: i32 = 80;
 /// Sets up the calling thread for pacing: SCHED_FIFO + mlockall when `realtime` and allowed,
 /// else timer slack 1 ns (also the fallback when refused).
 pub fn setup_thread(realtime: bool) -> RealtimeMode {
+    setup_thread_at(realtime, FIFO_PRIORITY)
+}
+
+/// [`setup_thread`] with SCHED_FIFO priority `priority` (the master's thread runs one below
+/// the link thread, so the link always wins).
+pub fn setup_thread_at(realtime: bool, priority: i32) -> RealtimeMode {
     let mut refused = None;
     if realtime {
         let param = libc::sched_param {
-            sched_priority: FIFO_PRIORITY,
+            sched_priority: priority,
         };
         // SAFETY: pthread_self() is the calling thread; `param` is a valid sched_param.
         let rc =
@@ -73,10 +79,10 @@ pub fn setup_thread(realtime: bool) -> RealtimeMode {
             // SAFETY: mlockall takes flags only.
             let locked = unsafe { libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) } == 0;
             let mode = if locked {
-                format!("SCHED_FIFO {FIFO_PRIORITY}, memory locked")
+                format!("SCHED_FIFO {priority}, memory locked")
             } else {
                 format!(
-                    "SCHED_FIFO {FIFO_PRIORITY}, memory not locked ({})",
+                    "SCHED_FIFO {priority}, memory not locked ({})",
                     os_error("mlockall")
                 )
             };
@@ -87,7 +93,7 @@ pub fn setup_thread(realtime: bool) -> RealtimeMode {
             };
         }
         refused = Some(format!(
-            "pthread_setschedparam(SCHED_FIFO, {FIFO_PRIORITY}): {}",
+            "pthread_setschedparam(SCHED_FIFO, {priority}): {}",
             std::io::Error::from_raw_os_error(rc)
         ));
     }

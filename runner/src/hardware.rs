@@ -277,6 +277,14 @@ impl Unit for HardwareUnit {
     }
 
     fn exit_initialization(&mut self) -> Result<(), UnitError> {
+        if self.options.realtime {
+            // The master's thread posts the commands: under --realtime it runs SCHED_FIFO too,
+            // one priority below the link thread (the FMUs it steps run there as well).
+            airmotor_hardware::pacer::setup_thread_at(
+                true,
+                airmotor_hardware::pacer::FIFO_PRIORITY - 1,
+            );
+        }
         let link = self.link.as_mut().expect("initialised");
         match link.start(self.start, &self.command) {
             Ok(info) => {
