@@ -20,7 +20,10 @@ fn the_emulator_map_is_one_fc23_per_cycle() {
         ["FC 23 write holding 0, read holding 1..4"]
     );
     let names: Vec<&str> = d.signals.iter().map(|s| s.name.as_str()).collect();
-    assert_eq!(names, ["valve_command", "adc_speed", "speed", "chamber_pressure"]);
+    assert_eq!(
+        names,
+        ["valve_command", "adc_speed", "speed", "chamber_pressure"]
+    );
 }
 
 #[test]
