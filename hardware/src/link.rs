@@ -91,6 +91,13 @@ pub struct CycleInfo {
     pub missed: bool,
 }
 
+/// A slot skipped because the one before ran past it.
+const SKIPPED: CycleInfo = CycleInfo {
+    lateness_us: f64::NAN,
+    io_us: f64::NAN,
+    missed: true,
+};
+
 /// What the safe state did.
 #[derive(Debug, Clone, Serialize)]
 pub struct SafeReport {
@@ -643,6 +650,24 @@ impl Link {
         out.copy_from_slice(&s.measurement[..out.len()]);
     }
 
+    /// The safe state done from the calling thread (the link thread never ran, or died).
+    fn safe_without_thread(&self, mut client: Client, mode: &str, trigger: &str) -> LinkReport {
+        let realtime = RealtimeMode {
+            requested: self.options.realtime,
+            mode: mode.into(),
+            refused: None,
+        };
+        let mut r = self.empty_report(realtime, &client);
+        r.safe_state = Some(make_safe(
+            &self.device,
+            &self.plan,
+            &mut client,
+            trigger,
+            false,
+        ));
+        r
+    }
+
     /// Stops the link (if it runs), makes the device safe, and returns the report.
     /// `trigger` says what stopped the run; later calls return the same report.
     pub fn finish(&mut self, trigger: &str) -> LinkReport {
@@ -661,44 +686,19 @@ impl Link {
                 let _ = handle.join();
                 self.shared.lock().report.take()
             }
-            None => self.client.take().map(|mut client| {
-                let realtime = RealtimeMode {
-                    requested: self.options.realtime,
-                    mode: "not started".into(),
-                    refused: None,
-                };
-                let mut r = self.empty_report(realtime, &client);
-                r.safe_state = Some(make_safe(
-                    &self.device,
-                    &self.plan,
-                    &mut client,
-                    trigger,
-                    false,
-                ));
-                r
-            }),
+            None => self
+                .client
+                .take()
+                .map(|client| self.safe_without_thread(client, "not started", trigger)),
         };
         let report = report.unwrap_or_else(|| {
             // The thread died without a report (a panic inside the safe state itself).
-            let realtime = RealtimeMode {
-                requested: self.options.realtime,
-                mode: "unknown".into(),
-                refused: None,
-            };
-            let mut client = Client::new(
+            let client = Client::new(
                 &self.device,
                 Duration::from_secs_f64(self.options.period.max(0.05)),
             )
             .expect("resolved before");
-            let mut r = self.empty_report(realtime, &client);
-            r.safe_state = Some(make_safe(
-                &self.device,
-                &self.plan,
-                &mut client,
-                trigger,
-                false,
-            ));
-            r
+            self.safe_without_thread(client, "unknown", trigger)
         });
         self.report = Some(report.clone());
         report
@@ -732,6 +732,14 @@ impl Drop for Link {
 impl Worker {
     fn time_of(&self, slot: u64) -> f64 {
         self.start_time + slot as f64 * self.options.period
+    }
+
+    fn fault(&self, reason: String, slot: u64) -> Stopped {
+        Stopped::Fault(Fault {
+            reason,
+            time: self.time_of(slot),
+            slot,
+        })
     }
 
     fn run(mut self) {
@@ -879,12 +887,7 @@ impl Worker {
     fn publish(&mut self, slot: u64, info: CycleInfo, measurement: Option<&[f64]>) {
         let mut s = self.shared.lock();
         while s.cycles.len() < slot as usize {
-            // Skipped slots.
-            s.cycles.push(CycleInfo {
-                lateness_us: f64::NAN,
-                io_us: f64::NAN,
-                missed: true,
-            });
+            s.cycles.push(SKIPPED);
         }
         s.cycles.push(info);
         if let Some(m) = measurement {
@@ -1018,41 +1021,16 @@ impl Worker {
             // Overruns caused by a failed request are the link-loss rule's to judge.
             let judged = if ok { missed } else { false };
             if let Some(reason) = policy.deadline(k, judged) {
-                return Err(Stopped::Fault(Fault {
-                    reason,
-                    time: self.time_of(k),
-                    slot: k,
-                }));
-            }
-            for skipped in k + 1..next {
-                if let Some(reason) = policy.deadline(skipped, ok) {
-                    self.publish(
-                        next - 1,
-                        CycleInfo {
-                            lateness_us: f64::NAN,
-                            io_us: f64::NAN,
-                            missed: true,
-                        },
-                        None,
-                    );
-                    return Err(Stopped::Fault(Fault {
-                        reason,
-                        time: self.time_of(skipped),
-                        slot: skipped,
-                    }));
-                }
+                return Err(self.fault(reason, k));
             }
             if next > k + 1 {
-                // Release the master through the skipped slots.
-                self.publish(
-                    next - 1,
-                    CycleInfo {
-                        lateness_us: f64::NAN,
-                        io_us: f64::NAN,
-                        missed: true,
-                    },
-                    None,
-                );
+                // Release the master through the skipped slots, then judge them.
+                self.publish(next - 1, SKIPPED, None);
+                for skipped in k + 1..next {
+                    if let Some(reason) = policy.deadline(skipped, ok) {
+                        return Err(self.fault(reason, skipped));
+                    }
+                }
             }
             k = next;
         }

@@ -307,6 +307,36 @@ variables = ["plant.valve_command", "plant.adc_speed", "plant.speed"]
     file
 }
 
+/// `airmotor run SCENARIO --hardware plant=<the emulator's map>@127.0.0.1:PORT --out OUT`,
+/// started in the background.
+fn spawn_run(scenario: &Path, port: u16, out: &Path) -> Child {
+    airmotor()
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--hardware",
+            &hardware_arg(port),
+            "--out",
+        ])
+        .arg(out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits until the run has opened the valve (the server received 900 counts).
+fn wait_for_valve(server: &Peer) {
+    let start = Instant::now();
+    while server.last_write(0) != Some(vec![900]) {
+        assert!(
+            start.elapsed() < Duration::from_secs(5),
+            "{:?}",
+            server.lines()
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 fn hardware_arg(port: u16) -> String {
     format!("plant=scenarios/devices/rig-emulator.toml@127.0.0.1:{port}")
 }
@@ -339,29 +369,10 @@ fn a_server_killed_mid_run_gets_the_safe_values_when_it_comes_back() {
     let mut server = c_server(&[]);
     let port = server.port;
     let out = dir.path().join("out");
-    let child = airmotor()
-        .args([
-            "run",
-            scenario.to_str().unwrap(),
-            "--hardware",
-            &hardware_arg(port),
-            "--out",
-        ])
-        .arg(&out)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_run(&scenario, port, &out);
     // Once the valve has opened, kill the device; it comes back 300 ms later (a module
     // rebooting): past the link-loss time (100 ms), within the safe state's retries (1 s).
-    let start = Instant::now();
-    while server.last_write(0) != Some(vec![900]) {
-        assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "{:?}",
-            server.lines()
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    wait_for_valve(&server);
     std::thread::sleep(Duration::from_millis(300));
     server.kill();
     std::thread::sleep(Duration::from_millis(300));
@@ -382,13 +393,9 @@ fn late_replies_trip_the_run_and_the_safe_values_still_arrive() {
     // After 150 requests (about 1.5 s), every reply comes 30 ms late: past the 10 ms timeout.
     let server = c_server(&["--delay-after", "150", "--delay-ms", "30"]);
     let out = dir.path().join("out");
-    let o = run(&[
-        scenario.to_str().unwrap(),
-        "--hardware",
-        &hardware_arg(server.port),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = spawn_run(&scenario, server.port, &out)
+        .wait_with_output()
+        .unwrap();
     let s = assert_tripped(&o, &out, "no reply within 10 ms", 1);
     assert!(
         s["hardware"][0]["details"]["errors"]["timeouts"]
@@ -416,13 +423,9 @@ fn an_exception_trips_the_run_and_the_plain_safe_write_is_accepted() {
         "23",
     ]);
     let out = dir.path().join("out");
-    let o = run(&[
-        scenario.to_str().unwrap(),
-        "--hardware",
-        &hardware_arg(server.port),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = spawn_run(&scenario, server.port, &out)
+        .wait_with_output()
+        .unwrap();
     let s = assert_tripped(&o, &out, "Modbus exception 4 (server device failure)", 1);
     assert_eq!(s["hardware"][0]["details"]["safe_state"]["read_back"], true);
     assert_eq!(server.last_write(0), Some(vec![0]));
@@ -434,23 +437,8 @@ fn stopped_by(signal: i32, name: &str) {
     let scenario = drive_scenario(dir.path(), 10.0);
     let server = c_server(&[]);
     let out = dir.path().join("out");
-    let child = airmotor()
-        .args([
-            "run",
-            scenario.to_str().unwrap(),
-            "--hardware",
-            &hardware_arg(server.port),
-            "--out",
-        ])
-        .arg(&out)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while server.last_write(0) != Some(vec![900]) {
-        assert!(start.elapsed() < Duration::from_secs(5));
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    let child = spawn_run(&scenario, server.port, &out);
+    wait_for_valve(&server);
     // SAFETY: kill(2) on our own child's pid.
     unsafe { libc::kill(child.id() as i32, signal) };
     let o = child.wait_with_output().unwrap();
