@@ -8,8 +8,10 @@
 # benches/peers_identify.py and peers_validate.py time numpy on the same jobs, and
 # benches/report_identify.py appends its section. Then the nonlinear identification part: criterion runs runner/benches/narx_ols.rs, narx_anfis.rs and
 # narx_grnn_mlp.rs, benches/peers_narx.py times the Python peers (SysIdentPy, anfis-toolbox,
-# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section last.
-# Needs .venv (created by scripts/test.sh).
+# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section. Last,
+# benches/hil.py times the hardware adapter (the real-time loop against the libmodbus server,
+# the FC 23 request beside libmodbus and pymodbus clients, the rig emulator's answers) and
+# writes its section. Needs .venv (created by scripts/test.sh) and Debian's libmodbus-dev.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -48,3 +50,4 @@ done
 .venv/bin/python benches/peers_narx.py --json "$TARGET/bench/peers_narx.json"
 .venv/bin/python benches/report_narx.py --peers "$TARGET/bench/peers_narx.json" \
     --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$NARX_LOAD"
+.venv/bin/python benches/hil.py --airmotor "$TARGET/release/airmotor" --json "$TARGET/bench/hil.json"
