@@ -105,6 +105,8 @@ def hil(airmotor: Path, server: Path, device: Path, scen: Path, realtime: bool, 
         wall = time.monotonic() - t
     finally:
         stop(proc)
+    if not (out / "summary.json").exists():
+        raise SystemExit(f"{' '.join(args)} wrote no summary (exit {run.returncode}): {run.stderr}")
     summary = json.loads((out / "summary.json").read_text())
     d = summary["hardware"][0]["details"]
     return {"exit": run.returncode, "wall_s": wall, "valid": summary["valid"], "slots": d["slots"],

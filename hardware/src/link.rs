@@ -451,6 +451,9 @@ impl Link {
                 device.connect_timeout * 1000.0
             ))
         })?;
+        // The first requests wait as long as the safe state would: the cycle's timeout (one
+        // period by default) is for a running loop, not for a device just reached.
+        client.set_timeout(Duration::from_secs_f64(timeout).max(SAFE_REPLY_TIMEOUT));
         let mut frame = plan.frame();
         let mut probe_ops = plan.read_ops.clone();
         // Writes are read first too (they must exist and be readable for the read-back).
@@ -460,12 +463,9 @@ impl Link {
             .map(|b| (b.table, b.address, b.count))
             .collect();
         let tried = plan.describe(&probe_ops).join(", ");
-        client.run(&plan, &probe_ops, &mut frame).map_err(|e| {
-            no_answer(format!(
-                "connected, then {tried} (timeout {} ms): {e}",
-                timeout * 1000.0
-            ))
-        })?;
+        client
+            .run(&plan, &probe_ops, &mut frame)
+            .map_err(|e| no_answer(format!("connected, then {tried}: {e}")))?;
         for (table, address, count) in write_reads {
             let mut buf = vec![0; usize::from(count)];
             client.read(table, address, count, &mut buf).map_err(|e| {
@@ -476,6 +476,7 @@ impl Link {
             })?;
         }
         probe_ops.clear();
+        client.set_timeout(Duration::from_secs_f64(timeout));
         let reads = reads_of(&device);
         let mut initial = vec![0.0; reads.len()];
         frame.get(&plan, &reads, &mut initial);

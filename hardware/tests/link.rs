@@ -245,3 +245,52 @@ fn a_device_that_is_not_there_is_named_with_what_was_tried() {
         "{e}"
     );
 }
+
+#[test]
+fn the_module_watchdog_is_armed_at_open_and_disarmed_after_a_normal_end() {
+    let watchdog = r#"
+[watchdog]
+setup = [
+    { table = "holding", address = 20, value = 10, description = "timeout 1 s" },
+    { table = "holding", address = 21, value = 1, description = "enable" },
+]
+teardown = [{ table = "holding", address = 21, value = 0 }]
+"#;
+    let probe = device(1, watchdog);
+    let image = Image::for_device(&probe);
+    assert_eq!(image.holding.len(), 22);
+    let server = Server::start(
+        "127.0.0.1:0".parse().unwrap(),
+        image,
+        Injection::default(),
+        false,
+    )
+    .expect("server");
+    let device = device(server.addr.port(), watchdog);
+    let mut link = Link::open(device, options(0.01)).expect("open");
+    assert_eq!(&server.shared.image().holding[20..22], &[10, 1]);
+    link.start(0.0, &[50.0]).expect("start");
+    let report = link.finish("end of run");
+    assert_eq!(report.watchdog_setup, 2);
+    assert_eq!(report.safe_state.expect("safe").teardown, 1);
+    assert_eq!(&server.shared.image().holding[20..22], &[10, 0]);
+    assert!(safe_in(&server));
+}
+
+#[test]
+fn a_device_that_accepts_but_never_answers_is_refused_before_any_write() {
+    let (server, device) = server(Injection {
+        stop_after: Some(0),
+        ..Injection::default()
+    });
+    let e = Link::open(device, options(0.001))
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("does not answer: connected, then FC 3 read holding 1, FC 4 read input 0..1: no reply within 250 ms"),
+        "{e}"
+    );
+    // Only the read was tried: the command register still holds what it held.
+    assert_eq!(server.shared.image().holding[0], 1234);
+}

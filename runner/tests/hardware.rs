@@ -524,6 +524,42 @@ fn mbpoll_reads_and_writes_the_emulator() {
 }
 
 #[test]
+fn the_probe_times_the_emulator_without_writing() {
+    let _rt = realtime_lock();
+    let server = emulator(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("probe.json");
+    let o = airmotor()
+        .args(["rig", "probe", &format!("127.0.0.1:{}", server.port)])
+        .args([
+            "--device",
+            "scenarios/devices/rig-emulator.toml",
+            "--count",
+            "200",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("200 cycles of [FC 3 read holding 1..4], 0 failed"),
+        "{text}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let rtt = &report["round_trip_us"];
+    assert!(rtt["median"].as_f64().unwrap() > 0.0);
+    assert!(rtt["p99"].as_f64() >= rtt["median"].as_f64());
+    assert!(
+        server.lines().is_empty(),
+        "the probe wrote: {:?}",
+        server.lines()
+    );
+}
+
+#[test]
 fn bad_devices_are_refused_before_any_io() {
     let _rt = realtime_lock();
     let dir = tempfile::tempdir().unwrap();
