@@ -128,12 +128,22 @@ pub trait ParamSet: Default + Clone {
 
 /// Declares a parameter struct, its `Default` and its [`ParamSet`] from one list of fields.
 ///
+/// Scalar fields come first; an optional `arrays { ... }` block declares array fields, each
+/// exposed as one scalar variable per element (FMI 2 has no arrays) named by the field and
+/// the element's index as written, e.g. `medium_s @ [0 1 2]` -> `medium_s0`, `medium_s1`,
+/// `medium_s2`. An array's single doc line is the elements' description with " <index>."
+/// appended.
+///
 /// ```ignore
 /// param_set! {
 ///     /// Constants of the rotor.
 ///     pub struct RotorParams {
 ///         /// Rotor inertia.
 ///         inertia: f64 = 2.0e-4, "kg.m2", [0.0, f64::INFINITY];
+///     }
+///     arrays {
+///         /// Coefficient of q^-i of S, i =
+///         s: [f64; 3] @ [0 1 2] = [1.0, 0.0, 0.0], "", [-1.0e3, 1.0e3];
 ///     }
 /// }
 /// ```
@@ -147,16 +157,31 @@ macro_rules! param_set {
                 $field:ident : $ty:ty = $default:expr, $unit:literal, [$min:expr, $max:expr];
             )*
         }
+        arrays {
+            $(
+                #[doc = $adoc:literal]
+                $afield:ident : [$aty:ty; $alen:literal] @ [$($idx:literal)+] = $adefault:expr,
+                    $aunit:literal, [$amin:expr, $amax:expr];
+            )*
+        }
     ) => {
         $(#[$meta])*
         #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
         $vis struct $name {
             $( $(#[doc = $doc])+ pub $field: $ty, )*
+            $( #[doc = $adoc] pub $afield: [$aty; $alen], )*
         }
+
+        $(
+            const _: () = assert!(
+                [$(stringify!($idx)),+].len() == $alen,
+                concat!("param_set!: `", stringify!($afield), "` lists another number of indices than its length")
+            );
+        )*
 
         impl Default for $name {
             fn default() -> Self {
-                $name { $( $field: $default, )* }
+                $name { $( $field: $default, )* $( $afield: $adefault, )* }
             }
         }
 
@@ -170,9 +195,17 @@ macro_rules! param_set {
                     max: $max,
                     description: concat!($($doc),+),
                 }, )*
+                $( $( $crate::params::ParamInfo {
+                    name: concat!(stringify!($afield), stringify!($idx)),
+                    ty: <$aty as $crate::params::ParamValue>::TYPE,
+                    unit: $aunit,
+                    min: $amin,
+                    max: $amax,
+                    description: concat!($adoc, " ", stringify!($idx), "."),
+                }, )+ )*
             ];
 
-            #[allow(unused_assignments)]
+            #[allow(unused_assignments, unused_comparisons)]
             fn get(&self, i: usize) -> f64 {
                 let mut k = 0usize;
                 $(
@@ -181,10 +214,16 @@ macro_rules! param_set {
                     }
                     k += 1;
                 )*
+                $(
+                    if i >= k && i < k + $alen {
+                        return $crate::params::ParamValue::to_f64(self.$afield[i - k]);
+                    }
+                    k += $alen;
+                )*
                 f64::NAN
             }
 
-            #[allow(unused_assignments)]
+            #[allow(unused_assignments, unused_comparisons)]
             fn set(&mut self, i: usize, value: f64) {
                 let mut k = 0usize;
                 $(
@@ -194,7 +233,24 @@ macro_rules! param_set {
                     }
                     k += 1;
                 )*
+                $(
+                    if i >= k && i < k + $alen {
+                        self.$afield[i - k] = <$aty as $crate::params::ParamValue>::from_f64(value);
+                        return;
+                    }
+                    k += $alen;
+                )*
             }
+        }
+    };
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident { $($body:tt)* }
+    ) => {
+        $crate::param_set! {
+            $(#[$meta])*
+            $vis struct $name { $($body)* }
+            arrays {}
         }
     };
 }
@@ -213,12 +269,22 @@ mod tests {
             /// Whether it is on.
             on: bool = false, "", [f64::NEG_INFINITY, f64::INFINITY];
         }
+        arrays {
+            /// Tooth height, tooth
+            height: [f64; 2] @ [1 2] = [0.5, 0.75], "mm", [0.0, 10.0];
+        }
     }
 
     #[test]
     fn info_get_set_and_variables_agree() {
         let mut p = TestParams::default();
-        assert_eq!(TestParams::INFO.len(), 3);
+        assert_eq!(TestParams::INFO.len(), 5);
+        assert_eq!(TestParams::INFO[4].name, "height2");
+        assert_eq!(TestParams::INFO[4].description, " Tooth height, tooth 2.");
+        assert_eq!(p.get(4), 0.75);
+        p.set(3, 2.0);
+        assert_eq!(p.height, [2.0, 0.75]);
+        assert!(p.get(5).is_nan());
         assert_eq!(p.get(1), 12.0);
         p.set(1, 7.0);
         p.set(2, 1.0);
@@ -229,5 +295,9 @@ mod tests {
         assert_eq!(vars[1].ty, ScalarType::Int32);
         assert_eq!(vars[1].min, Some(1.0));
         assert_eq!(TestParams::from_values(&[1.0, 3.0, 0.0]).teeth, 3);
+        assert_eq!(
+            TestParams::from_values(&[1.0, 3.0, 0.0, 4.0, 5.0]).height,
+            [4.0, 5.0]
+        );
     }
 }

@@ -54,9 +54,15 @@ enum Command {
         /// Where to write the results (default: `<model>_out.csv`).
         #[arg(long)]
         output_file: Option<PathBuf>,
-        /// A start value, `NAME=VALUE` (repeatable).
+        /// A start value, `NAME=VALUE` (repeatable; applied after --parameters-file).
         #[arg(long = "start-value", value_name = "NAME=VALUE")]
         start_values: Vec<String>,
+        /// Start values from a parameter file (what `airmotor design` writes).
+        #[arg(long)]
+        parameters_file: Option<PathBuf>,
+        /// Where the file's names live in the FMU, e.g. `controller.` for AirMotorServo.
+        #[arg(long)]
+        parameters_prefix: Option<String>,
         /// A variable to record (repeatable; default: every output).
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
@@ -239,9 +245,13 @@ fn main() -> ExitCode {
             input_file,
             output_file,
             start_values,
+            parameters_file,
+            parameters_prefix,
             output_variables,
         } => {
             let options = SimulateOptions {
+                parameters_file: parameters_file.clone(),
+                parameters_prefix: parameters_prefix.clone(),
                 start_time: *start_time,
                 stop_time: *stop_time,
                 step_size: *step_size,

@@ -1,6 +1,7 @@
 //! `airmotor simulate` and `airmotor info`: one FMU with fmusim / FMPy semantics: defaults
 //! from the DefaultExperiment, inputs from CSV (continuous ones interpolated linearly,
-//! discrete ones held), start values from `NAME=VALUE`, every output recorded by default.
+//! discrete ones held), start values from a parameter file and `NAME=VALUE`, every output
+//! recorded by default.
 
 use crate::import::{Fmu, ImportError, Log};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
@@ -25,8 +26,12 @@ pub struct SimulateOptions {
     pub input_file: Option<PathBuf>,
     /// Result CSV.
     pub output_file: Option<PathBuf>,
-    /// `NAME=VALUE` start values.
+    /// `NAME=VALUE` start values (applied after the parameter file's).
     pub start_values: Vec<String>,
+    /// A parameter file (`airmotor design` writes them).
+    pub parameters_file: Option<PathBuf>,
+    /// Where the file's names live in the FMU (e.g. `controller.`).
+    pub parameters_prefix: Option<String>,
     /// Variables to record.
     pub output_variables: Vec<String>,
 }
@@ -46,6 +51,9 @@ pub enum SimulateError {
     /// An option is wrong (said in words).
     #[error("{0}")]
     Option(String),
+    /// The parameter file is wrong.
+    #[error(transparent)]
+    ParameterFile(#[from] crate::params_file::ParameterFileError),
     /// The result file could not be written.
     #[error("{path}: {source}", path = .path.display())]
     Io {
@@ -121,7 +129,19 @@ pub fn simulate(
     let mut units: Vec<Box<dyn Unit>> = vec![Box::new(unit)];
     let unit = units[0].as_ref();
 
-    let mut values = Vec::new();
+    let mut values = match &options.parameters_file {
+        Some(file) => crate::params_file::ParameterFile::read(file)?.start_values(
+            unit,
+            &fmu.description.model_name,
+            options.parameters_prefix.as_deref(),
+        )?,
+        None if options.parameters_prefix.is_some() => {
+            return Err(SimulateError::Option(
+                "--parameters-prefix without --parameters-file: give the file it is for".into(),
+            ));
+        }
+        None => Vec::new(),
+    };
     for text in &options.start_values {
         let (name, value) = text.split_once('=').ok_or_else(|| {
             SimulateError::Option(format!("--start-value {text}: write NAME=VALUE"))

@@ -5,7 +5,13 @@
 use fmu_host::{FMI2_FUNCTIONS, FMI3_FUNCTIONS, Fmu, Instance, Version, packaged, simulate};
 use std::ffi::c_void;
 
-const MODELS: [&str; 3] = ["AirMotor", "SpeedController", "AirMotorServo"];
+const MODELS: [&str; 5] = [
+    "AirMotor",
+    "SpeedController",
+    "AirMotorServo",
+    "LinearSystem",
+    "PiController",
+];
 const VERSIONS: [Version; 2] = [Version::Fmi2, Version::Fmi3];
 
 fn load(model: &str, version: Version) -> Fmu {
@@ -83,6 +89,11 @@ fn stimulus(model: &str) -> impl Fn(f64) -> Vec<(String, f64)> + '_ {
             "SpeedController" => vec![
                 ("setpoint".into(), level(300.0, 500.0)),
                 ("measured_adc".into(), 800.0 + 100.0 * t),
+            ],
+            "LinearSystem" => vec![("u".into(), level(1.0, -0.5))],
+            "PiController" => vec![
+                ("setpoint".into(), level(0.1, -0.1)),
+                ("measurement".into(), 0.02 * t),
             ],
             _ => vec![("setpoint".into(), level(300.0, 500.0))],
         }

@@ -3,13 +3,54 @@
 //! incremental RST pole-placement laws), a scheduler with hysteresis, bumpless transfer and
 //! an output clamped to the DAC limits. Negative set-points mirror the loop.
 
-use super::feedforward::{FF_LEN, FeedForward};
+use super::feedforward::{FF_MAX, FeedForward};
 use super::low::{LowConfig, LowController};
-use super::pi::PiConfig;
-use super::rst::RstCoefficients;
+use super::pi::{AntiWindup, PiConfig};
+use super::rst::{HISTORY, History, MAX_DEGREE, RstLaw};
 use super::scheduler::{Scheduler, SchedulerConfig};
 use crate::params::{finite, non_negative};
 use serde::{Deserialize, Serialize};
+
+/// Default feed-forward speeds (8 points used, rev/min).
+const FF_SPEEDS: [f64; FF_MAX] = [
+    0.0, 95.0, 210.0, 315.0, 382.5, 465.0, 540.0, 680.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+];
+/// Default feed-forward commands (8 points used, counts).
+const FF_COUNTS: [f64; FF_MAX] = [
+    731.0, 745.0, 780.0, 830.0, 885.0, 995.0, 1095.0, 1295.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0,
+];
+
+/// `R'` coefficients r1.. of a degree-1 default, the rest 0.
+const fn r_prime(r1: f64) -> [f64; MAX_DEGREE] {
+    let mut r = [0.0; MAX_DEGREE];
+    r[0] = r1;
+    r
+}
+
+/// `S` coefficients s0..s2 of a degree-2 default, the rest 0.
+const fn s_poly(s0: f64, s1: f64, s2: f64) -> [f64; HISTORY] {
+    let mut s = [0.0; HISTORY];
+    s[0] = s0;
+    s[1] = s1;
+    s[2] = s2;
+    s
+}
+
+/// The default medium-region RST coefficients (pole placement on `rst::MEDIUM_MODEL`).
+const MEDIUM_R: [f64; MAX_DEGREE] = r_prime(-0.752_414_275_209_201_8);
+const MEDIUM_S: [f64; HISTORY] = s_poly(
+    3.150_559_141_033_74,
+    -5.563_277_288_913_921_5,
+    2.431_071_476_057_841,
+);
+/// The default high-region RST coefficients (pole placement on `rst::HIGH_MODEL`).
+const HIGH_R: [f64; MAX_DEGREE] = r_prime(-0.842_120_002_784_281_6);
+const HIGH_S: [f64; HISTORY] = s_poly(
+    1.342_546_497_427_199,
+    -2.555_934_848_877_006,
+    1.219_166_987_999_757_8,
+);
 
 crate::param_set! {
     /// Every gain, limit and boundary of the speed controller.
@@ -40,6 +81,10 @@ crate::param_set! {
         low_kp: f64 = 0.2, "count/(rev/min)", [0.0, 1.0e3];
         /// Low region: integral gain of the PI.
         low_ki: f64 = 1.0, "count/(rev/min.s)", [0.0, 1.0e4];
+        /// Low region: anti-windup of the PI: 0 none, 1 conditional integration, 2 back-calculation.
+        low_antiwindup: i32 = 1, "", [0.0, 2.0];
+        /// Low region: tracking time constant of the back-calculation (low_antiwindup = 2).
+        low_tracking_time: f64 = 0.2, "s", [0.0, 100.0];
         /// Low region: largest rate of the set-point fed to the feed-forward (0: no limit).
         low_shaping_rate: f64 = 1500.0, "rev/min/s", [0.0, 1.0e6];
         /// Low region: time constant of the expected response the PI compares the speed with.
@@ -48,119 +93,125 @@ crate::param_set! {
         low_transfer_time_constant: f64 = 0.1, "s", [0.0, 100.0];
         /// Low region: width of the valve play the output inverts (0: none).
         low_play: f64 = 10.0, "count", [0.0, 1000.0];
-        /// Feed-forward table, point 1: speed.
-        ff_speed1: f64 = 0.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 2: speed.
-        ff_speed2: f64 = 95.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 3: speed.
-        ff_speed3: f64 = 210.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 4: speed.
-        ff_speed4: f64 = 315.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 5: speed.
-        ff_speed5: f64 = 382.5, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 6: speed.
-        ff_speed6: f64 = 465.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 7: speed.
-        ff_speed7: f64 = 540.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 8: speed.
-        ff_speed8: f64 = 680.0, "rev/min", [0.0, 1.0e4];
-        /// Feed-forward table, point 1: command.
-        ff_count1: f64 = 731.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 2: command.
-        ff_count2: f64 = 745.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 3: command.
-        ff_count3: f64 = 780.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 4: command.
-        ff_count4: f64 = 830.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 5: command.
-        ff_count5: f64 = 885.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 6: command.
-        ff_count6: f64 = 995.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 7: command.
-        ff_count7: f64 = 1095.0, "count", [0.0, 4095.0];
-        /// Feed-forward table, point 8: command.
-        ff_count8: f64 = 1295.0, "count", [0.0, 4095.0];
-        /// Medium region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1).
-        medium_r1: f64 = -0.752_414_275_209_201_8, "", [-1.0e3, 1.0e3];
-        /// Medium region RST: coefficient s0 of S.
-        medium_s0: f64 = 3.150_559_141_033_74, "count/(rev/min)", [-1.0e6, 1.0e6];
-        /// Medium region RST: coefficient s1 of S.
-        medium_s1: f64 = -5.563_277_288_913_921_5, "count/(rev/min)", [-1.0e6, 1.0e6];
-        /// Medium region RST: coefficient s2 of S.
-        medium_s2: f64 = 2.431_071_476_057_841, "count/(rev/min)", [-1.0e6, 1.0e6];
-        /// High region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1).
-        high_r1: f64 = -0.842_120_002_784_281_6, "", [-1.0e3, 1.0e3];
-        /// High region RST: coefficient s0 of S.
-        high_s0: f64 = 1.342_546_497_427_199, "count/(rev/min)", [-1.0e6, 1.0e6];
-        /// High region RST: coefficient s1 of S.
-        high_s1: f64 = -2.555_934_848_877_006, "count/(rev/min)", [-1.0e6, 1.0e6];
-        /// High region RST: coefficient s2 of S.
-        high_s2: f64 = 1.219_166_987_999_757_8, "count/(rev/min)", [-1.0e6, 1.0e6];
+        /// Number of points of the feed-forward table in use (ff_speed1.., ff_count1..).
+        ff_points: i32 = 8, "", [2.0, 16.0];
+        /// Medium region: degree nr of R' (R = (1 - q^-1) R', R' = 1 + r1 q^-1 + ... + r_nr q^-nr).
+        medium_nr: i32 = 1, "", [0.0, 8.0];
+        /// Medium region: degree ns of S = s0 + s1 q^-1 + ... + s_ns q^-ns.
+        medium_ns: i32 = 2, "", [0.0, 8.0];
+        /// Medium region: degree nt of T = t0 + t1 q^-1 + ... (used when medium_t_from_s is false).
+        medium_nt: i32 = 0, "", [0.0, 8.0];
+        /// Medium region: whether T = S(1) (unit static gain; the t coefficients are then unused).
+        medium_t_from_s: bool = true, "", [f64::NEG_INFINITY, f64::INFINITY];
+        /// High region: degree nr of R' (R = (1 - q^-1) R', R' = 1 + r1 q^-1 + ... + r_nr q^-nr).
+        high_nr: i32 = 1, "", [0.0, 8.0];
+        /// High region: degree ns of S = s0 + s1 q^-1 + ... + s_ns q^-ns.
+        high_ns: i32 = 2, "", [0.0, 8.0];
+        /// High region: degree nt of T = t0 + t1 q^-1 + ... (used when high_t_from_s is false).
+        high_nt: i32 = 0, "", [0.0, 8.0];
+        /// High region: whether T = S(1) (unit static gain; the t coefficients are then unused).
+        high_t_from_s: bool = true, "", [f64::NEG_INFINITY, f64::INFINITY];
+    }
+    arrays {
+        /// Feed-forward table (inverse static map): speed of point
+        ff_speed: [f64; 16] @ [1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16] = FF_SPEEDS, "rev/min", [0.0, 1.0e4];
+        /// Feed-forward table (inverse static map): command of point
+        ff_count: [f64; 16] @ [1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16] = FF_COUNTS, "count", [0.0, 4095.0];
+        /// Medium region RST: coefficient of R' (of q^-i), i =
+        medium_r: [f64; 8] @ [1 2 3 4 5 6 7 8] = MEDIUM_R, "", [-1.0e3, 1.0e3];
+        /// Medium region RST: coefficient of S (of q^-i), i =
+        medium_s: [f64; 9] @ [0 1 2 3 4 5 6 7 8] = MEDIUM_S, "count/(rev/min)", [-1.0e6, 1.0e6];
+        /// Medium region RST: coefficient of T (of q^-i), i =
+        medium_t: [f64; 9] @ [0 1 2 3 4 5 6 7 8] = [0.0; HISTORY], "count/(rev/min)", [-1.0e6, 1.0e6];
+        /// High region RST: coefficient of R' (of q^-i), i =
+        high_r: [f64; 8] @ [1 2 3 4 5 6 7 8] = HIGH_R, "", [-1.0e3, 1.0e3];
+        /// High region RST: coefficient of S (of q^-i), i =
+        high_s: [f64; 9] @ [0 1 2 3 4 5 6 7 8] = HIGH_S, "count/(rev/min)", [-1.0e6, 1.0e6];
+        /// High region RST: coefficient of T (of q^-i), i =
+        high_t: [f64; 9] @ [0 1 2 3 4 5 6 7 8] = [0.0; HISTORY], "count/(rev/min)", [-1.0e6, 1.0e6];
     }
 }
 
+/// Checks an RST law's parameters (`region` is `medium` or `high`) and builds it.
+fn rst_law(
+    region: &str,
+    (nr, ns, nt, t_from_s): (i32, i32, i32, bool),
+    r: &[f64; MAX_DEGREE],
+    s: &[f64; HISTORY],
+    t: &[f64; HISTORY],
+) -> Result<RstLaw, String> {
+    let degree = |name: &str, n: i32| -> Result<usize, String> {
+        usize::try_from(n)
+            .ok()
+            .filter(|&n| n <= MAX_DEGREE)
+            .ok_or_else(|| format!("parameter `{region}_{name}`: {n} must lie in 0..={MAX_DEGREE}"))
+    };
+    let (nr, ns, nt) = (degree("nr", nr)?, degree("ns", ns)?, degree("nt", nt)?);
+    // Coefficients of R' start at r1, of S and T at s0 and t0.
+    let groups: [(&str, &[f64], usize, usize, &str); 3] = [
+        ("r", r, 1, nr, "nr"),
+        ("s", s, 0, ns, "ns"),
+        ("t", t, 0, nt, "nt"),
+    ];
+    for (letter, values, first, order, order_name) in groups {
+        for (k, &v) in values.iter().enumerate() {
+            let i = k + first;
+            let name = format!("{region}_{letter}{i}");
+            finite(&name, v)?;
+            let used = letter != "t" || !t_from_s;
+            if used && i > order && v != 0.0 {
+                return Err(format!(
+                    "parameter `{name}`: {v} but `{region}_{order_name}` = {order}: coefficients \
+                     above the degree must be 0 (or raise `{region}_{order_name}`)"
+                ));
+            }
+        }
+    }
+    let law = RstLaw {
+        r: *r,
+        s: *s,
+        t: *t,
+        nr,
+        ns,
+        nt,
+        t_from_s,
+    };
+    if law.s_sum() <= 0.0 {
+        return Err(format!(
+            "parameter `{region}_s0`: S(1) = s0 + ... + s{ns} = {} must be greater than 0 (it is \
+             the integral gain)",
+            law.s_sum()
+        ));
+    }
+    Ok(law)
+}
+
 impl ControllerParams {
-    /// The feed-forward table's speeds, rev/min.
-    pub fn ff_speeds(&self) -> [f64; FF_LEN] {
-        [
-            self.ff_speed1,
-            self.ff_speed2,
-            self.ff_speed3,
-            self.ff_speed4,
-            self.ff_speed5,
-            self.ff_speed6,
-            self.ff_speed7,
-            self.ff_speed8,
-        ]
+    /// The medium region's RST law (checked).
+    pub fn medium_law(&self) -> Result<RstLaw, String> {
+        rst_law(
+            "medium",
+            (
+                self.medium_nr,
+                self.medium_ns,
+                self.medium_nt,
+                self.medium_t_from_s,
+            ),
+            &self.medium_r,
+            &self.medium_s,
+            &self.medium_t,
+        )
     }
 
-    /// The feed-forward table's commands, counts.
-    pub fn ff_counts(&self) -> [f64; FF_LEN] {
-        [
-            self.ff_count1,
-            self.ff_count2,
-            self.ff_count3,
-            self.ff_count4,
-            self.ff_count5,
-            self.ff_count6,
-            self.ff_count7,
-            self.ff_count8,
-        ]
-    }
-
-    /// The medium region's RST coefficients.
-    pub fn medium_rst(&self) -> RstCoefficients {
-        RstCoefficients {
-            r1: self.medium_r1,
-            s0: self.medium_s0,
-            s1: self.medium_s1,
-            s2: self.medium_s2,
-        }
-    }
-
-    /// The high region's RST coefficients.
-    pub fn high_rst(&self) -> RstCoefficients {
-        RstCoefficients {
-            r1: self.high_r1,
-            s0: self.high_s0,
-            s1: self.high_s1,
-            s2: self.high_s2,
-        }
-    }
-
-    /// Writes the medium region's RST coefficients (e.g. from a pole-placement design).
-    pub fn set_medium_rst(&mut self, c: &RstCoefficients) {
-        (
-            self.medium_r1,
-            self.medium_s0,
-            self.medium_s1,
-            self.medium_s2,
-        ) = (c.r1, c.s0, c.s1, c.s2);
-    }
-
-    /// Writes the high region's RST coefficients (e.g. from a pole-placement design).
-    pub fn set_high_rst(&mut self, c: &RstCoefficients) {
-        (self.high_r1, self.high_s0, self.high_s1, self.high_s2) = (c.r1, c.s0, c.s1, c.s2);
+    /// The high region's RST law (checked).
+    pub fn high_law(&self) -> Result<RstLaw, String> {
+        rst_law(
+            "high",
+            (self.high_nr, self.high_ns, self.high_nt, self.high_t_from_s),
+            &self.high_r,
+            &self.high_s,
+            &self.high_t,
+        )
     }
 
     /// Region boundaries and bands.
@@ -173,30 +224,36 @@ impl ControllerParams {
         }
     }
 
-    /// The low region's PI gains and the output limits.
-    pub fn pi_config(&self) -> PiConfig {
-        PiConfig {
+    /// The low region's PI gains, limits and anti-windup (checked).
+    pub fn pi_config(&self) -> Result<PiConfig, String> {
+        Ok(PiConfig {
             kp: self.low_kp,
             ki: self.low_ki,
             ts: self.sample_period,
             min: self.command_min,
             max: self.command_max,
-        }
+            anti_windup: AntiWindup::from_mode(
+                self.low_antiwindup,
+                self.low_tracking_time,
+                "low_antiwindup",
+                "low_tracking_time",
+            )?,
+        })
     }
 
-    /// The low region's controller configuration.
-    pub fn low_config(&self) -> LowConfig {
-        LowConfig {
-            pi: self.pi_config(),
+    /// The low region's controller configuration (checked).
+    pub fn low_config(&self) -> Result<LowConfig, String> {
+        Ok(LowConfig {
+            pi: self.pi_config()?,
             shaping_rate: self.low_shaping_rate,
             model_time_constant: self.low_model_time_constant,
             play: self.low_play,
             transfer_time_constant: self.low_transfer_time_constant,
-        }
+        })
     }
 
     /// Checks every parameter; an error names the first invalid one and what would be right.
-    pub fn validate(&self) -> Result<FeedForward, String> {
+    pub fn validate(&self) -> Result<Checked, String> {
         finite("sample_period", self.sample_period)?;
         if self.sample_period <= 0.0 {
             return Err(format!(
@@ -242,6 +299,7 @@ impl ControllerParams {
         }
         non_negative("low_kp", self.low_kp, "counts/(rev/min)")?;
         non_negative("low_ki", self.low_ki, "counts/(rev/min.s)")?;
+        non_negative("low_tracking_time", self.low_tracking_time, "s")?;
         non_negative("low_shaping_rate", self.low_shaping_rate, "rev/min/s")?;
         non_negative("low_model_time_constant", self.low_model_time_constant, "s")?;
         non_negative("low_play", self.low_play, "counts")?;
@@ -250,37 +308,45 @@ impl ControllerParams {
             self.low_transfer_time_constant,
             "s",
         )?;
-        let ff = FeedForward::new(self.ff_speeds(), self.ff_counts())?;
-        for (region, c) in [("medium", self.medium_rst()), ("high", self.high_rst())] {
-            for (name, v) in [("r1", c.r1), ("s0", c.s0), ("s1", c.s1), ("s2", c.s2)] {
-                finite(&format!("{region}_{name}"), v)?;
-            }
-            if c.s_sum() <= 0.0 {
-                return Err(format!(
-                    "parameter `{region}_s0`: S(1) = s0 + s1 + s2 = {} must be greater than 0 \
-                     (it is the integral gain)",
-                    c.s_sum()
-                ));
-            }
-        }
-        Ok(ff)
+        let low = self.low_config()?;
+        let points = usize::try_from(self.ff_points).unwrap_or(0);
+        let feed_forward = FeedForward::new(&self.ff_speed, &self.ff_count, points)?;
+        let medium = self.medium_law()?;
+        let high = self.high_law()?;
+        Ok(Checked {
+            feed_forward,
+            low,
+            medium,
+            high,
+        })
     }
+}
+
+/// The parameters in the form the controller runs them, once checked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Checked {
+    /// The feed-forward table.
+    pub feed_forward: FeedForward,
+    /// The low region's configuration.
+    pub low: LowConfig,
+    /// The medium region's law.
+    pub medium: RstLaw,
+    /// The high region's law.
+    pub high: RstLaw,
 }
 
 /// The speed controller: parameters plus state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
     params: ControllerParams,
-    feed_forward: FeedForward,
+    checked: Checked,
     scheduler: Scheduler,
     /// Direction of the mirrored loop: +1 forward, -1 reverse.
     sign: f64,
-    /// Measured speed in the loop's direction, rev/min: y(t), y(t-1), y(t-2).
-    y: [f64; 3],
+    /// Speeds, set-points and commands in the loop's direction.
+    history: History,
     /// The low region's controller.
     low: LowController,
-    /// Command magnitudes, counts: u(t-1), u(t-2).
-    u: [f64; 2],
     /// Last command, counts (signed).
     command: f64,
     /// Whether the last update changed region.
@@ -292,15 +358,14 @@ pub struct Controller {
 impl Controller {
     /// The controller at rest; an error names the first invalid parameter.
     pub fn new(params: &ControllerParams) -> Result<Controller, String> {
-        let feed_forward = params.validate()?;
+        let checked = params.validate()?;
         Ok(Controller {
             params: params.clone(),
-            feed_forward,
+            checked,
             scheduler: Scheduler::new(),
             sign: 1.0,
-            y: [0.0; 3],
+            history: History::new(),
             low: LowController::new(),
-            u: [0.0; 2],
             command: 0.0,
             switched: false,
             running: false,
@@ -325,7 +390,7 @@ impl Controller {
         let measured = if measured.is_finite() {
             measured
         } else {
-            self.sign * self.y[0]
+            self.sign * self.history.y[0]
         };
         let setpoint = if setpoint.is_finite() { setpoint } else { 0.0 };
         let previous = self.scheduler.region();
@@ -333,9 +398,10 @@ impl Controller {
 
         if setpoint.abs() < p.stop_speed {
             // Stop: no command, controller back at rest (keeps its direction).
-            self.y = [self.sign * measured, self.y[0], self.y[1]];
+            self.history
+                .push_measurement(self.sign * measured, self.sign * setpoint);
             self.low = LowController::new();
-            self.u = [0.0; 2];
+            self.history.clear_commands();
             self.running = false;
             self.command = 0.0;
             self.switched = self.scheduler.update(&sched, 0.0) != previous;
@@ -346,39 +412,35 @@ impl Controller {
         if sign != self.sign {
             // Direction change: restart in the mirrored frame from a zero command.
             self.sign = sign;
-            self.y = self.y.map(|y| -y);
+            self.history.mirror();
             self.low = LowController::new();
-            self.u = [0.0; 2];
+            self.history.clear_commands();
             self.running = false;
         }
         let y0 = sign * measured;
-        self.y = [y0, self.y[0], self.y[1]];
         let r = setpoint.abs();
+        self.history.push_measurement(y0, r);
         let v = if p.schedule_variable == 1 { y0 } else { r };
         let region = self.scheduler.update(&sched, v);
         self.switched = region != previous;
 
-        let (u1, du1) = (self.u[0], self.u[0] - self.u[1]);
+        let u1 = self.history.u[0];
+        let c = &self.checked;
         let u = match region {
             1 => {
-                let cfg = p.low_config();
                 if !self.running {
                     self.low.reset(y0);
                 } else if self.switched {
-                    self.low.take_over(&self.feed_forward, y0, u1);
+                    self.low.take_over(&c.feed_forward, y0, u1);
                 }
-                self.low.update(&cfg, &self.feed_forward, r, y0)
+                self.low.update(&c.low, &c.feed_forward, r, y0)
             }
             _ => {
-                let c = if region == 2 {
-                    p.medium_rst()
-                } else {
-                    p.high_rst()
-                };
-                (u1 + c.increment(r, self.y, du1)).clamp(p.command_min, p.command_max)
+                let law = if region == 2 { &c.medium } else { &c.high };
+                (u1 + law.increment(&self.history)).clamp(p.command_min, p.command_max)
             }
         };
-        self.u = [u, u1];
+        self.history.push_command(u);
         self.running = true;
         self.command = sign * u;
         self.command
@@ -402,8 +464,6 @@ impl Controller {
 
 #[cfg(test)]
 mod tests {
-    use super::super::rst::{HIGH_DESIGN, HIGH_MODEL, MEDIUM_DESIGN, MEDIUM_MODEL};
-    use super::super::rst::{desired_polynomial, pole_placement};
     use super::*;
 
     fn adc(speed: f64) -> f64 {
@@ -411,22 +471,52 @@ mod tests {
     }
 
     #[test]
-    fn default_rst_coefficients_are_the_pole_placement_design() {
-        let p = ControllerParams::default();
-        for (got, model, (wn, zeta, aux)) in [
-            (p.medium_rst(), MEDIUM_MODEL, MEDIUM_DESIGN),
-            (p.high_rst(), HIGH_MODEL, HIGH_DESIGN),
-        ] {
-            let want = pole_placement(&model, desired_polynomial(wn, zeta, aux, p.sample_period))
-                .expect("coprime");
-            for (a, b) in [
-                (got.r1, want.r1),
-                (got.s0, want.s0),
-                (got.s1, want.s1),
-                (got.s2, want.s2),
-            ] {
-                assert!((a - b).abs() < 1.0e-9 * b.abs().max(1.0), "{a} vs {b}");
-            }
+    fn default_laws_are_second_order_with_unit_static_gain() {
+        let c = ControllerParams::default().validate().expect("valid");
+        for law in [c.medium, c.high] {
+            assert_eq!((law.nr, law.ns, law.t_from_s), (1, 2, true));
+            assert!(law.s_sum() > 0.0);
+        }
+    }
+
+    #[test]
+    fn coefficients_above_the_degree_are_refused() {
+        let mut p = ControllerParams::default();
+        p.medium_s[3] = 0.5;
+        let err = Controller::new(&p).expect_err("above ns");
+        assert!(err.starts_with("parameter `medium_s3`"), "{err}");
+        p.medium_ns = 3;
+        assert!(Controller::new(&p).is_ok());
+        p.high_r[1] = 0.1;
+        assert!(
+            Controller::new(&p)
+                .expect_err("above nr")
+                .starts_with("parameter `high_r2`")
+        );
+        p.high_nr = 2;
+        p.high_nt = 9;
+        assert!(
+            Controller::new(&p)
+                .expect_err("too high")
+                .starts_with("parameter `high_nt`")
+        );
+    }
+
+    #[test]
+    fn a_higher_order_law_with_explicit_t_runs() {
+        // The default law with T = S(1) written out as t0 and R' padded by a zero-degree
+        // increase gives the same commands.
+        let base = ControllerParams::default();
+        let mut p = base.clone();
+        p.medium_t_from_s = false;
+        p.medium_t[0] = p.medium_s[..3].iter().sum();
+        p.medium_nr = 4;
+        p.medium_ns = 6;
+        let mut a = Controller::new(&base).expect("valid");
+        let mut b = Controller::new(&p).expect("valid");
+        for k in 0..300 {
+            let y = adc(f64::from(k) * 1.5);
+            assert_eq!(a.update(450.0, y), b.update(450.0, y), "sample {k}");
         }
     }
 
@@ -554,18 +644,28 @@ mod tests {
         };
         assert!(err(overlap).starts_with("parameter `medium_high_boundary`"));
         assert!(
-            err(ControllerParams {
-                ff_count4: 100.0,
-                ..d()
+            err({
+                let mut p = d();
+                p.ff_count[3] = 100.0;
+                p
             })
             .starts_with("parameter `ff_count4`")
         );
         assert!(
-            err(ControllerParams {
-                high_s0: -10.0,
-                ..d()
+            err({
+                let mut p = d();
+                p.high_s[0] = -10.0;
+                p
             })
             .starts_with("parameter `high_s0`")
+        );
+        assert!(
+            err(ControllerParams {
+                low_antiwindup: 2,
+                low_tracking_time: 0.0,
+                ..d()
+            })
+            .starts_with("parameter `low_tracking_time`")
         );
         assert!(
             err(ControllerParams {

@@ -131,8 +131,9 @@ mod tests {
 
     fn map() -> FeedForward {
         FeedForward::new(
-            [0.0, 100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0],
-            [730.0, 750.0, 780.0, 830.0, 890.0, 1010.0, 1150.0, 1300.0],
+            &[0.0, 100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0],
+            &[730.0, 750.0, 780.0, 830.0, 890.0, 1010.0, 1150.0, 1300.0],
+            8,
         )
         .expect("valid")
     }
@@ -145,6 +146,7 @@ mod tests {
                 ts: 0.01,
                 min: 0.0,
                 max: 1500.0,
+                anti_windup: crate::control::pi::AntiWindup::Conditional,
             },
             shaping_rate: 1500.0,
             model_time_constant: 0.4,

@@ -1,8 +1,55 @@
-//! The low-speed local controller's core: a PI law on top of a feed-forward command, with
-//! conditional integration (the integral is frozen while the output is clamped and the error
-//! pushes further into the limit) and bumpless initialisation from the previous command.
+//! A PI law on top of a feed-forward command, its output clamped, with a choice of
+//! anti-windup, and bumpless initialisation from the previous command. The low-speed local
+//! controller's core, and the `PiController` FMU's.
+//!
+//! With `e` the error, `I` the integral term, `v = ff + kp e + I + ki Ts e` the unclamped
+//! output and `u = clamp(v)` the output:
+//!
+//! - **none**: `I += ki Ts e`;
+//! - **conditional integration**: `I += ki Ts e` except while `v` is beyond a limit and `e`
+//!   pushes further into it (the integral is frozen);
+//! - **back-calculation**: `I += ki Ts e + (Ts / Tt) (u - v)`: the integral is driven back
+//!   towards the limit with the tracking time constant `Tt`.
 
 use serde::{Deserialize, Serialize};
+
+/// How the integral is kept from winding up while the output is clamped.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum AntiWindup {
+    /// No anti-windup.
+    None,
+    /// Conditional integration.
+    Conditional,
+    /// Back-calculation with this tracking time constant, s (> 0).
+    BackCalculation(f64),
+}
+
+impl AntiWindup {
+    /// From the FMU parameters: mode 0 none, 1 conditional integration, 2 back-calculation
+    /// with `tracking_time`; an error names the parameter `name` (`<prefix>antiwindup`).
+    pub fn from_mode(
+        mode: i32,
+        tracking_time: f64,
+        name: &str,
+        tt_name: &str,
+    ) -> Result<AntiWindup, String> {
+        match mode {
+            0 => Ok(AntiWindup::None),
+            1 => Ok(AntiWindup::Conditional),
+            2 if tracking_time.is_finite() && tracking_time > 0.0 => {
+                Ok(AntiWindup::BackCalculation(tracking_time))
+            }
+            2 => Err(format!(
+                "parameter `{tt_name}`: {tracking_time} s must be > 0 for back-calculation \
+                 (`{name}` = 2)"
+            )),
+            m => Err(format!(
+                "parameter `{name}`: {m} must be 0 (none), 1 (conditional integration) or 2 \
+                 (back-calculation)"
+            )),
+        }
+    }
+}
 
 /// Gains and limits of a PI controller with feed-forward.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -17,6 +64,8 @@ pub struct PiConfig {
     pub min: f64,
     /// Largest output.
     pub max: f64,
+    /// The anti-windup.
+    pub anti_windup: AntiWindup,
 }
 
 /// PI state: the integral term.
@@ -48,9 +97,18 @@ impl Pi {
         let base = feed_forward + cfg.kp * error;
         let integrated = self.integral + cfg.ki * cfg.ts * error;
         let raw = base + integrated;
-        let winding_up = (raw > cfg.max && error > 0.0) || (raw < cfg.min && error < 0.0);
-        if !winding_up {
-            self.integral = integrated;
+        match cfg.anti_windup {
+            AntiWindup::None => self.integral = integrated,
+            AntiWindup::Conditional => {
+                let winding_up = (raw > cfg.max && error > 0.0) || (raw < cfg.min && error < 0.0);
+                if !winding_up {
+                    self.integral = integrated;
+                }
+            }
+            AntiWindup::BackCalculation(tt) => {
+                let out = raw.clamp(cfg.min, cfg.max);
+                self.integral = integrated + cfg.ts / tt * (out - raw);
+            }
         }
         (base + self.integral).clamp(cfg.min, cfg.max)
     }
@@ -73,6 +131,7 @@ mod tests {
             ts: 0.01,
             min: -0.05,
             max: 0.05,
+            anti_windup: AntiWindup::Conditional,
         }
     }
 
@@ -104,6 +163,39 @@ mod tests {
     }
 
     #[test]
+    fn without_anti_windup_the_integral_winds_up_and_back_calculation_bounds_it() {
+        let run = |anti_windup| {
+            let c = PiConfig {
+                anti_windup,
+                ..cfg()
+            };
+            let mut pi = Pi::new();
+            for _ in 0..1000 {
+                pi.update(&c, 0.0, 1.0);
+            }
+            pi.integral()
+        };
+        // 10 s of error 1 at ki = 4: the plain integral reaches 40.
+        assert!((run(AntiWindup::None) - 40.0).abs() < 1e-9);
+        // Back-calculation settles where v - u = ki Tt e, v = kp e + I + ki Ts e, u = 0.05.
+        let tt = 0.5;
+        let settled = run(AntiWindup::BackCalculation(tt));
+        let want = 0.05 + 4.0 * tt - 2.0 - 4.0 * 0.01;
+        assert!((settled - want).abs() < 1e-9, "{settled} vs {want}");
+        assert!(run(AntiWindup::Conditional) <= 0.05);
+        assert!(
+            AntiWindup::from_mode(2, 0.0, "aw", "tt")
+                .unwrap_err()
+                .contains("`tt`")
+        );
+        assert!(
+            AntiWindup::from_mode(3, 1.0, "aw", "tt")
+                .unwrap_err()
+                .contains("`aw`")
+        );
+    }
+
+    #[test]
     fn tracking_makes_the_transfer_bumpless() {
         let c = PiConfig {
             min: 0.0,
@@ -111,6 +203,7 @@ mod tests {
             kp: 0.5,
             ki: 2.0,
             ts: 0.01,
+            anti_windup: AntiWindup::Conditional,
         };
         let mut pi = Pi::new();
         pi.track(&c, 950.0, 800.0, 30.0);

@@ -1,37 +1,128 @@
-//! The medium- and high-speed local controllers: a discrete RST law in incremental form with
-//! integral action, `(1 - q^-1)(1 + r1 q^-1) u = S(1) r - (s0 + s1 q^-1 + s2 q^-2) y`, and the
-//! pole-placement design that computes its coefficients from a second-order ARX model.
+//! The medium- and high-speed local controllers: a discrete RST law of any degree up to
+//! [`MAX_DEGREE`] in incremental form with integral action,
+//!
+//! ```text
+//! R = (1 - q^-1) R',  R' = 1 + r1 q^-1 + ... + r_nr q^-nr
+//! R' du(t) = T r(t) - S y(t),  du(t) = u(t) - u(t-1)
+//! S = s0 + s1 q^-1 + ... + s_ns q^-ns,  T = t0 + ... + t_nt q^-nt  (or T = S(1))
+//! ```
+//!
+//! so `du(t) = -r1 du(t-1) - ... + T r - S y` and `u(t) = u(t-1) + du(t)`, clamped. The
+//! increments are taken from the commands actually applied (clamped), which keeps the
+//! integrator from winding up. The coefficients are FMU parameters a design step writes
+//! (`airmotor design`, docs/design.md); the defaults come from the pole-placement design of
+//! [`MEDIUM_MODEL`] and [`HIGH_MODEL`] with [`MEDIUM_DESIGN`] and [`HIGH_DESIGN`].
 
 use serde::{Deserialize, Serialize};
 
-/// Coefficients of `R = (1 - q^-1)(1 + r1 q^-1)`, `S = s0 + s1 q^-1 + s2 q^-2`, `T = S(1)`.
+/// Highest degree of `R'`, `S` and `T` the controller holds.
+pub const MAX_DEGREE: usize = 8;
+
+/// Length of the histories the law needs (`y(t) .. y(t - MAX_DEGREE)`).
+pub const HISTORY: usize = MAX_DEGREE + 1;
+
+/// One region's RST law.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct RstCoefficients {
-    /// R coefficient r1 (besides the integrator).
-    pub r1: f64,
-    /// S coefficient s0.
-    pub s0: f64,
-    /// S coefficient s1.
-    pub s1: f64,
-    /// S coefficient s2.
-    pub s2: f64,
+pub struct RstLaw {
+    /// r1..r_MAX of `R'` (r0 = 1); those above `nr` are 0.
+    pub r: [f64; MAX_DEGREE],
+    /// s0..s_MAX of `S`; those above `ns` are 0.
+    pub s: [f64; HISTORY],
+    /// t0..t_MAX of `T` (unused when `t_from_s`).
+    pub t: [f64; HISTORY],
+    /// Degree of `R'`.
+    pub nr: usize,
+    /// Degree of `S`.
+    pub ns: usize,
+    /// Degree of `T`.
+    pub nt: usize,
+    /// Whether `T = S(1)`.
+    pub t_from_s: bool,
 }
 
-impl RstCoefficients {
-    /// S(1) = s0 + s1 + s2, also the (scalar) T polynomial: unit static gain.
-    pub fn s_sum(&self) -> f64 {
-        self.s0 + self.s1 + self.s2
+/// Past values of the loop in its own direction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct History {
+    /// Measured speed y(t), y(t-1), ..., rev/min.
+    pub y: [f64; HISTORY],
+    /// Set-point r(t), r(t-1), ..., rev/min.
+    pub r: [f64; HISTORY],
+    /// Applied command magnitudes u(t-1), u(t-2), ..., counts.
+    pub u: [f64; HISTORY],
+}
+
+impl History {
+    /// All zero.
+    pub fn new() -> History {
+        History {
+            y: [0.0; HISTORY],
+            r: [0.0; HISTORY],
+            u: [0.0; HISTORY],
+        }
     }
 
-    /// The command increment `du(t)` from set-point `r` = r(t), outputs `y` = [y(t), y(t-1),
-    /// y(t-2)] and the previous increment `du1` = du(t-1).
-    pub fn increment(&self, r: f64, y: [f64; 3], du1: f64) -> f64 {
-        -self.r1 * du1 + self.s_sum() * r - self.s0 * y[0] - self.s1 * y[1] - self.s2 * y[2]
+    /// Shifts in this sample's speed and set-point.
+    pub fn push_measurement(&mut self, y: f64, r: f64) {
+        self.y.copy_within(0..HISTORY - 1, 1);
+        self.y[0] = y;
+        self.r.copy_within(0..HISTORY - 1, 1);
+        self.r[0] = r;
+    }
+
+    /// Shifts in this sample's applied command.
+    pub fn push_command(&mut self, u: f64) {
+        self.u.copy_within(0..HISTORY - 1, 1);
+        self.u[0] = u;
+    }
+
+    /// Forgets the commands (a restart from a zero command).
+    pub fn clear_commands(&mut self) {
+        self.u = [0.0; HISTORY];
+    }
+
+    /// Mirrors the loop (a change of direction).
+    pub fn mirror(&mut self) {
+        self.y = self.y.map(|v| -v);
+        self.r = self.r.map(|v| -v);
+    }
+}
+
+impl Default for History {
+    fn default() -> Self {
+        History::new()
+    }
+}
+
+impl RstLaw {
+    /// S(1), the integral gain (and `T` when `t_from_s`).
+    pub fn s_sum(&self) -> f64 {
+        self.s[..=self.ns].iter().sum()
+    }
+
+    /// The command increment `du(t)` from the histories (`h.y[0]`, `h.r[0]` this sample's,
+    /// `h.u[0]` the last applied command).
+    pub fn increment(&self, h: &History) -> f64 {
+        let mut du = 0.0;
+        for i in 1..=self.nr {
+            du -= self.r[i - 1] * (h.u[i - 1] - h.u[i]);
+        }
+        if self.t_from_s {
+            du += self.s_sum() * h.r[0];
+        } else {
+            for i in 0..=self.nt {
+                du += self.t[i] * h.r[i];
+            }
+        }
+        for i in 0..=self.ns {
+            du -= self.s[i] * h.y[i];
+        }
+        du
     }
 }
 
 /// A second-order ARX model with one sample of delay: `A(q^-1) y(t) = B(q^-1) u(t-1)`,
-/// `A = 1 + a1 q^-1 + a2 q^-2`, `B = b1 + b2 q^-1`.
+/// `A = 1 + a1 q^-1 + a2 q^-2`, `B = b1 + b2 q^-1`: what the default coefficients were
+/// designed from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ArxModel {
     /// A coefficient a1.
@@ -63,148 +154,66 @@ pub const HIGH_MODEL: ArxModel = ArxModel {
 };
 
 /// Closed-loop poles of the default medium-region design: natural frequency (rad/s), damping,
-/// double auxiliary pole.
+/// double auxiliary pole (z-plane), with `T = S(1)`.
 pub const MEDIUM_DESIGN: (f64, f64, f64) = (4.0, 0.9, 0.8);
 
 /// Closed-loop poles of the default high-region design (a slower auxiliary pole keeps the
 /// S coefficients, and so the noise gain, small).
 pub const HIGH_DESIGN: (f64, f64, f64) = (4.0, 0.9, 0.9);
 
-/// Solves the 4x4 system `m x = v` by Gaussian elimination with partial pivoting.
-fn solve4(mut m: [[f64; 4]; 4], mut v: [f64; 4]) -> Option<[f64; 4]> {
-    let scale = m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-    for col in 0..4 {
-        let piv = (col..4).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if m[piv][col].abs() <= 1.0e-12 * scale {
-            return None;
-        }
-        m.swap(col, piv);
-        v.swap(col, piv);
-        let pivot = m[col];
-        for row in col + 1..4 {
-            let f = m[row][col] / pivot[col];
-            for (x, p) in m[row][col..].iter_mut().zip(&pivot[col..]) {
-                *x -= f * p;
-            }
-            v[row] -= f * v[col];
-        }
-    }
-    let mut x = [0.0; 4];
-    for row in (0..4).rev() {
-        let tail: f64 = (row + 1..4).map(|k| m[row][k] * x[k]).sum();
-        x[row] = (v[row] - tail) / m[row][row];
-    }
-    Some(x)
-}
-
-/// The RST coefficients that place the closed-loop characteristic polynomial
-/// `A (1 - q^-1)(1 + r1 q^-1) + q^-1 B S` at `P = 1 + p[0] q^-1 + ... + p[3] q^-4`.
-///
-/// An error if A (with the integrator) and B share a root, so the poles cannot be placed.
-pub fn pole_placement(model: &ArxModel, p: [f64; 4]) -> Result<RstCoefficients, String> {
-    let ArxModel { a1, a2, b1, b2 } = *model;
-    // A' = A (1 - q^-1) = 1 + al1 q^-1 + al2 q^-2 + al3 q^-3.
-    let (al1, al2, al3) = (a1 - 1.0, a2 - a1, -a2);
-    let m = [
-        [1.0, b1, 0.0, 0.0],
-        [al1, b2, b1, 0.0],
-        [al2, 0.0, b2, b1],
-        [al3, 0.0, 0.0, b2],
-    ];
-    let v = [p[0] - al1, p[1] - al2, p[2] - al3, p[3]];
-    let x = solve4(m, v).ok_or_else(|| {
-        "pole placement: the model's A(1 - q^-1) and B share a root (not coprime)".to_owned()
-    })?;
-    Ok(RstCoefficients {
-        r1: x[0],
-        s0: x[1],
-        s1: x[2],
-        s2: x[3],
-    })
-}
-
-/// A desired closed-loop polynomial: a dominant pair of natural frequency `wn` (rad/s) and
-/// damping `zeta` (< 1), plus a double real pole at `aux` (in the z-plane), sample period `ts`.
-pub fn desired_polynomial(wn: f64, zeta: f64, aux: f64, ts: f64) -> [f64; 4] {
-    let decay = (-zeta * wn * ts).exp();
-    let wd = wn * (1.0 - zeta * zeta).max(0.0).sqrt() * ts;
-    // Dominant: 1 + d1 q^-1 + d2 q^-2; auxiliary: (1 - aux q^-1)^2.
-    let (d1, d2) = (-2.0 * decay * wd.cos(), decay * decay);
-    let (e1, e2) = (-2.0 * aux, aux * aux);
-    [d1 + e1, d2 + d1 * e1 + e2, d1 * e2 + d2 * e1, d2 * e2]
-}
-
-/// Product of two polynomials in q^-1 (coefficient lists from q^0).
-#[cfg(test)]
-fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            out[i + j] += x * y;
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn model() -> ArxModel {
-        // A lagged plant: poles 0.95 and 0.8, unit-ish gain.
-        ArxModel {
-            a1: -1.75,
-            a2: 0.76,
-            b1: 0.006,
-            b2: 0.004,
+    fn law() -> RstLaw {
+        let mut s = [0.0; HISTORY];
+        s[..3].copy_from_slice(&[3.0, -5.0, 2.5]);
+        let mut r = [0.0; MAX_DEGREE];
+        r[0] = -0.75;
+        RstLaw {
+            r,
+            s,
+            t: [0.0; HISTORY],
+            nr: 1,
+            ns: 2,
+            nt: 0,
+            t_from_s: true,
         }
     }
 
     #[test]
-    fn places_the_closed_loop_poles() {
-        let p = desired_polynomial(8.0, 0.9, 0.5, 0.01);
-        let c = pole_placement(&model(), p).expect("coprime");
-        let m = model();
-        let a_int = convolve(&[1.0, m.a1, m.a2], &[1.0, -1.0]);
-        let ar = convolve(&a_int, &[1.0, c.r1]);
-        let bs = convolve(&[0.0, m.b1, m.b2], &[c.s0, c.s1, c.s2]);
-        let closed: Vec<f64> = ar
-            .iter()
-            .zip(bs.iter().chain([0.0].iter()))
-            .map(|(x, y)| x + y)
-            .collect();
-        let want = [1.0, p[0], p[1], p[2], p[3]];
-        for (k, (x, y)) in closed.iter().zip(want).enumerate() {
-            assert!((x - y).abs() < 1e-9, "coefficient {k}: {x} vs {y}");
-        }
+    fn second_order_law_is_the_textbook_increment() {
+        let c = law();
+        let mut h = History::new();
+        h.y[..3].copy_from_slice(&[10.0, 9.0, 8.0]);
+        h.r[0] = 12.0;
+        h.u[..2].copy_from_slice(&[900.0, 899.0]);
+        let want = 0.75 * 1.0 + 0.5 * 12.0 - 3.0 * 10.0 + 5.0 * 9.0 - 2.5 * 8.0;
+        assert!((c.increment(&h) - want).abs() < 1e-12);
     }
 
     #[test]
-    fn closed_loop_on_the_model_tracks_without_static_error() {
-        let m = model();
-        let c = pole_placement(&m, desired_polynomial(8.0, 0.9, 0.5, 0.01)).expect("coprime");
-        let (mut y, mut u) = ([0.0f64; 3], [0.0f64; 3]);
-        let mut peak = 0.0f64;
-        for _ in 0..300 {
-            // Plant: y(t) = -a1 y(t-1) - a2 y(t-2) + b1 u(t-1) + b2 u(t-2).
-            let yt = -m.a1 * y[0] - m.a2 * y[1] + m.b1 * u[0] + m.b2 * u[1];
-            y = [yt, y[0], y[1]];
-            let du = c.increment(100.0, y, u[0] - u[1]);
-            u = [u[0] + du, u[0], u[1]];
-            peak = peak.max(yt);
-        }
-        assert!((y[0] - 100.0).abs() < 1e-6, "final {}", y[0]);
-        assert!(peak < 110.0, "overshoot to {peak}");
+    fn an_explicit_t_uses_the_set_point_history() {
+        let mut c = law();
+        c.t_from_s = false;
+        c.nt = 1;
+        c.t[..2].copy_from_slice(&[0.3, 0.2]);
+        let mut h = History::new();
+        h.r[..2].copy_from_slice(&[10.0, 5.0]);
+        assert!((c.increment(&h) - (0.3 * 10.0 + 0.2 * 5.0)).abs() < 1e-12);
     }
 
     #[test]
-    fn common_factor_is_reported() {
-        let m = ArxModel {
-            a1: -1.0,
-            a2: 0.0,
-            b1: 0.0,
-            b2: 0.0,
-        };
-        assert!(pole_placement(&m, desired_polynomial(8.0, 0.9, 0.5, 0.01)).is_err());
+    fn histories_shift_and_mirror() {
+        let mut h = History::new();
+        for k in 0..12 {
+            h.push_measurement(f64::from(k), 2.0 * f64::from(k));
+            h.push_command(3.0 * f64::from(k));
+        }
+        assert_eq!(h.y[0], 11.0);
+        assert_eq!(h.y[HISTORY - 1], 11.0 - (HISTORY - 1) as f64);
+        assert_eq!(h.u[1], 30.0);
+        h.mirror();
+        assert_eq!((h.y[0], h.r[0], h.u[0]), (-11.0, -22.0, 33.0));
     }
 }

@@ -8,7 +8,7 @@ pub mod fmi3;
 pub mod instance;
 pub mod logger;
 
-use crate::models::{AirMotor, AirMotorServo, Model, SpeedController};
+use crate::models::{AirMotor, AirMotorServo, LinearSystem, Model, PiController, SpeedController};
 use engine::{Core, Engine};
 
 /// A fresh engine for the model whose GUID / instantiation token is `token`.
@@ -23,6 +23,8 @@ pub fn engine_for_token(token: &str) -> Option<Box<dyn Engine>> {
         ),
         (SpeedController::spec().token(), boxed::<SpeedController>),
         (AirMotorServo::spec().token(), boxed::<AirMotorServo>),
+        (LinearSystem::spec().token(), boxed::<LinearSystem>),
+        (PiController::spec().token(), boxed::<PiController>),
     ]
     .into_iter()
     .find(|(t, _)| t == token)

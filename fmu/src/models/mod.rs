@@ -1,13 +1,17 @@
-//! The three FMUs of the library, each a variable table plus the small contract [`Model`] that
+//! The five FMUs of the library, each a variable table plus the small contract [`Model`] that
 //! the FMI glue in [`crate::fmi`] drives; the same glue serves every model and both versions.
 
 mod air_motor;
 mod air_motor_servo;
+mod linear_system;
+mod pi_controller;
 mod speed_controller;
 pub(crate) mod units;
 
 pub use air_motor::AirMotor;
 pub use air_motor_servo::AirMotorServo;
+pub use linear_system::{LinearParams, LinearSystem};
+pub use pi_controller::{PiController, PiParams};
 pub use speed_controller::SpeedController;
 
 use model_description::ModelSpec;
@@ -40,7 +44,13 @@ pub(crate) fn vr(spec: &ModelSpec, name: &str) -> usize {
 }
 
 /// Every model of the library, by model identifier.
-pub const MODEL_IDENTIFIERS: [&str; 3] = ["AirMotor", "SpeedController", "AirMotorServo"];
+pub const MODEL_IDENTIFIERS: [&str; 5] = [
+    "AirMotor",
+    "SpeedController",
+    "AirMotorServo",
+    "LinearSystem",
+    "PiController",
+];
 
 /// The spec of a model by identifier.
 pub fn spec_of(model_identifier: &str) -> Option<&'static ModelSpec> {
@@ -48,6 +58,8 @@ pub fn spec_of(model_identifier: &str) -> Option<&'static ModelSpec> {
         "AirMotor" => Some(AirMotor::spec()),
         "SpeedController" => Some(SpeedController::spec()),
         "AirMotorServo" => Some(AirMotorServo::spec()),
+        "LinearSystem" => Some(LinearSystem::spec()),
+        "PiController" => Some(PiController::spec()),
         _ => None,
     }
 }

@@ -38,6 +38,7 @@ fn unit(name: &str) -> Unit {
             Unit::new(name, base(-1, 4, 1, 0, 0, 1.0)).display("dm3/(s.bar)", 1.0e8, 0.0)
         }
         "V/(rev/min)" => Unit::new(name, base(1, 2, -2, -1, -1, 1.0 / rpm)),
+        "1/s" => Unit::new(name, base(0, 0, -1, 0, 0, 1.0)),
         "rev/min/s" => Unit::new(name, base(0, 0, -2, 0, 1, rpm)).display("rad/s2", rpm, 0.0),
         _ => Unit::new(name, None),
     }

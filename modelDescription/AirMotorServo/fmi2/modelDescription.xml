@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AirMotorServo" guid="{4730108b-f177-5e01-fc51-f1a9fa01b46a}" description="Air motor with its gain-scheduled speed controller in closed loop" version="0.1.0" generationTool="airmotor" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AirMotorServo" guid="{be76ebce-c12f-93bf-0807-ca22fe104f3e}" description="Air motor with its gain-scheduled speed controller in closed loop" version="0.1.0" generationTool="airmotor" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AirMotorServo" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -325,116 +325,400 @@
       <Real unit="count/(rev/min.s)" min="0.0" max="10000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="controller.low_shaping_rate" valueReference="64" description="Low region: largest rate of the set-point fed to the feed-forward (0: no limit)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min/s" min="0.0" max="1000000.0" start="1500.0"/>
+    <ScalarVariable name="controller.low_antiwindup" valueReference="64" description="Low region: anti-windup of the PI: 0 none, 1 conditional integration, 2 back-calculation." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="controller.low_model_time_constant" valueReference="65" description="Low region: time constant of the expected response the PI compares the speed with." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="100.0" start="0.4"/>
+    <ScalarVariable name="controller.low_tracking_time" valueReference="65" description="Low region: tracking time constant of the back-calculation (low_antiwindup = 2)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="controller.low_transfer_time_constant" valueReference="66" description="Low region: time constant with which the offset taken over at a switch fades." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="100.0" start="0.1"/>
+    <ScalarVariable name="controller.low_shaping_rate" valueReference="66" description="Low region: largest rate of the set-point fed to the feed-forward (0: no limit)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min/s" min="0.0" max="1000000.0" start="1500.0"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="controller.low_play" valueReference="67" description="Low region: width of the valve play the output inverts (0: none)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="1000.0" start="10.0"/>
+    <ScalarVariable name="controller.low_model_time_constant" valueReference="67" description="Low region: time constant of the expected response the PI compares the speed with." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.4"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="controller.ff_speed1" valueReference="68" description="Feed-forward table, point 1: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    <ScalarVariable name="controller.low_transfer_time_constant" valueReference="68" description="Low region: time constant with which the offset taken over at a switch fades." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="100.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="controller.ff_speed2" valueReference="69" description="Feed-forward table, point 2: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="95.0"/>
+    <ScalarVariable name="controller.low_play" valueReference="69" description="Low region: width of the valve play the output inverts (0: none)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="controller.ff_speed3" valueReference="70" description="Feed-forward table, point 3: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="210.0"/>
+    <ScalarVariable name="controller.ff_points" valueReference="70" description="Number of points of the feed-forward table in use (ff_speed1.., ff_count1..)." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="16" start="8"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="controller.ff_speed4" valueReference="71" description="Feed-forward table, point 4: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="315.0"/>
+    <ScalarVariable name="controller.medium_nr" valueReference="71" description="Medium region: degree nr of R&apos; (R = (1 - q^-1) R&apos;, R&apos; = 1 + r1 q^-1 + ... + r_nr q^-nr)." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="1"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="controller.ff_speed5" valueReference="72" description="Feed-forward table, point 5: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="382.5"/>
+    <ScalarVariable name="controller.medium_ns" valueReference="72" description="Medium region: degree ns of S = s0 + s1 q^-1 + ... + s_ns q^-ns." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="2"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="controller.ff_speed6" valueReference="73" description="Feed-forward table, point 6: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="465.0"/>
+    <ScalarVariable name="controller.medium_nt" valueReference="73" description="Medium region: degree nt of T = t0 + t1 q^-1 + ... (used when medium_t_from_s is false)." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="controller.ff_speed7" valueReference="74" description="Feed-forward table, point 7: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="540.0"/>
+    <ScalarVariable name="controller.medium_t_from_s" valueReference="74" description="Medium region: whether T = S(1) (unit static gain; the t coefficients are then unused)." causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="controller.ff_speed8" valueReference="75" description="Feed-forward table, point 8: speed." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rev/min" min="0.0" max="10000.0" start="680.0"/>
+    <ScalarVariable name="controller.high_nr" valueReference="75" description="High region: degree nr of R&apos; (R = (1 - q^-1) R&apos;, R&apos; = 1 + r1 q^-1 + ... + r_nr q^-nr)." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="1"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="controller.ff_count1" valueReference="76" description="Feed-forward table, point 1: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="731.0"/>
+    <ScalarVariable name="controller.high_ns" valueReference="76" description="High region: degree ns of S = s0 + s1 q^-1 + ... + s_ns q^-ns." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="2"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="controller.ff_count2" valueReference="77" description="Feed-forward table, point 2: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="745.0"/>
+    <ScalarVariable name="controller.high_nt" valueReference="77" description="High region: degree nt of T = t0 + t1 q^-1 + ... (used when high_t_from_s is false)." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="controller.ff_count3" valueReference="78" description="Feed-forward table, point 3: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="780.0"/>
+    <ScalarVariable name="controller.high_t_from_s" valueReference="78" description="High region: whether T = S(1) (unit static gain; the t coefficients are then unused)." causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="controller.ff_count4" valueReference="79" description="Feed-forward table, point 4: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="830.0"/>
+    <ScalarVariable name="controller.ff_speed1" valueReference="79" description="Feed-forward table (inverse static map): speed of point 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="controller.ff_count5" valueReference="80" description="Feed-forward table, point 5: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="885.0"/>
+    <ScalarVariable name="controller.ff_speed2" valueReference="80" description="Feed-forward table (inverse static map): speed of point 2." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="95.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="controller.ff_count6" valueReference="81" description="Feed-forward table, point 6: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="995.0"/>
+    <ScalarVariable name="controller.ff_speed3" valueReference="81" description="Feed-forward table (inverse static map): speed of point 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="210.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="controller.ff_count7" valueReference="82" description="Feed-forward table, point 7: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="1095.0"/>
+    <ScalarVariable name="controller.ff_speed4" valueReference="82" description="Feed-forward table (inverse static map): speed of point 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="315.0"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="controller.ff_count8" valueReference="83" description="Feed-forward table, point 8: command." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count" min="0.0" max="4095.0" start="1295.0"/>
+    <ScalarVariable name="controller.ff_speed5" valueReference="83" description="Feed-forward table (inverse static map): speed of point 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="382.5"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="controller.medium_r1" valueReference="84" description="Medium region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1000.0" max="1000.0" start="-0.7524142752092018"/>
+    <ScalarVariable name="controller.ff_speed6" valueReference="84" description="Feed-forward table (inverse static map): speed of point 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="465.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="controller.medium_s0" valueReference="85" description="Medium region RST: coefficient s0 of S." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="3.15055914103374"/>
+    <ScalarVariable name="controller.ff_speed7" valueReference="85" description="Feed-forward table (inverse static map): speed of point 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="540.0"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="controller.medium_s1" valueReference="86" description="Medium region RST: coefficient s1 of S." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-5.5632772889139215"/>
+    <ScalarVariable name="controller.ff_speed8" valueReference="86" description="Feed-forward table (inverse static map): speed of point 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="680.0"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="controller.medium_s2" valueReference="87" description="Medium region RST: coefficient s2 of S." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="2.431071476057841"/>
+    <ScalarVariable name="controller.ff_speed9" valueReference="87" description="Feed-forward table (inverse static map): speed of point 9." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="controller.high_r1" valueReference="88" description="High region RST: coefficient r1 of R = (1 - q^-1)(1 + r1 q^-1)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1000.0" max="1000.0" start="-0.8421200027842816"/>
+    <ScalarVariable name="controller.ff_speed10" valueReference="88" description="Feed-forward table (inverse static map): speed of point 10." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="controller.high_s0" valueReference="89" description="High region RST: coefficient s0 of S." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="1.342546497427199"/>
+    <ScalarVariable name="controller.ff_speed11" valueReference="89" description="Feed-forward table (inverse static map): speed of point 11." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="controller.high_s1" valueReference="90" description="High region RST: coefficient s1 of S." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-2.555934848877006"/>
+    <ScalarVariable name="controller.ff_speed12" valueReference="90" description="Feed-forward table (inverse static map): speed of point 12." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="controller.high_s2" valueReference="91" description="High region RST: coefficient s2 of S." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="controller.ff_speed13" valueReference="91" description="Feed-forward table (inverse static map): speed of point 13." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="controller.ff_speed14" valueReference="92" description="Feed-forward table (inverse static map): speed of point 14." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="controller.ff_speed15" valueReference="93" description="Feed-forward table (inverse static map): speed of point 15." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="controller.ff_speed16" valueReference="94" description="Feed-forward table (inverse static map): speed of point 16." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rev/min" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="controller.ff_count1" valueReference="95" description="Feed-forward table (inverse static map): command of point 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="731.0"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="controller.ff_count2" valueReference="96" description="Feed-forward table (inverse static map): command of point 2." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="745.0"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="controller.ff_count3" valueReference="97" description="Feed-forward table (inverse static map): command of point 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="780.0"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="controller.ff_count4" valueReference="98" description="Feed-forward table (inverse static map): command of point 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="830.0"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="controller.ff_count5" valueReference="99" description="Feed-forward table (inverse static map): command of point 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="885.0"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="controller.ff_count6" valueReference="100" description="Feed-forward table (inverse static map): command of point 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="995.0"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="controller.ff_count7" valueReference="101" description="Feed-forward table (inverse static map): command of point 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1095.0"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="controller.ff_count8" valueReference="102" description="Feed-forward table (inverse static map): command of point 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="1295.0"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="controller.ff_count9" valueReference="103" description="Feed-forward table (inverse static map): command of point 9." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="controller.ff_count10" valueReference="104" description="Feed-forward table (inverse static map): command of point 10." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="controller.ff_count11" valueReference="105" description="Feed-forward table (inverse static map): command of point 11." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="controller.ff_count12" valueReference="106" description="Feed-forward table (inverse static map): command of point 12." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="controller.ff_count13" valueReference="107" description="Feed-forward table (inverse static map): command of point 13." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="controller.ff_count14" valueReference="108" description="Feed-forward table (inverse static map): command of point 14." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="controller.ff_count15" valueReference="109" description="Feed-forward table (inverse static map): command of point 15." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="controller.ff_count16" valueReference="110" description="Feed-forward table (inverse static map): command of point 16." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count" min="0.0" max="4095.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="controller.medium_r1" valueReference="111" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="-0.7524142752092018"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="controller.medium_r2" valueReference="112" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="controller.medium_r3" valueReference="113" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="controller.medium_r4" valueReference="114" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="controller.medium_r5" valueReference="115" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="controller.medium_r6" valueReference="116" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="controller.medium_r7" valueReference="117" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="controller.medium_r8" valueReference="118" description="Medium region RST: coefficient of R&apos; (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="controller.medium_s0" valueReference="119" description="Medium region RST: coefficient of S (of q^-i), i = 0." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="3.15055914103374"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="controller.medium_s1" valueReference="120" description="Medium region RST: coefficient of S (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-5.5632772889139215"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="controller.medium_s2" valueReference="121" description="Medium region RST: coefficient of S (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="2.431071476057841"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="controller.medium_s3" valueReference="122" description="Medium region RST: coefficient of S (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="controller.medium_s4" valueReference="123" description="Medium region RST: coefficient of S (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="controller.medium_s5" valueReference="124" description="Medium region RST: coefficient of S (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="controller.medium_s6" valueReference="125" description="Medium region RST: coefficient of S (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="controller.medium_s7" valueReference="126" description="Medium region RST: coefficient of S (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="controller.medium_s8" valueReference="127" description="Medium region RST: coefficient of S (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="controller.medium_t0" valueReference="128" description="Medium region RST: coefficient of T (of q^-i), i = 0." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="controller.medium_t1" valueReference="129" description="Medium region RST: coefficient of T (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="controller.medium_t2" valueReference="130" description="Medium region RST: coefficient of T (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="controller.medium_t3" valueReference="131" description="Medium region RST: coefficient of T (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="controller.medium_t4" valueReference="132" description="Medium region RST: coefficient of T (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="controller.medium_t5" valueReference="133" description="Medium region RST: coefficient of T (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="controller.medium_t6" valueReference="134" description="Medium region RST: coefficient of T (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="controller.medium_t7" valueReference="135" description="Medium region RST: coefficient of T (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="controller.medium_t8" valueReference="136" description="Medium region RST: coefficient of T (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="controller.high_r1" valueReference="137" description="High region RST: coefficient of R&apos; (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="-0.8421200027842816"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="controller.high_r2" valueReference="138" description="High region RST: coefficient of R&apos; (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="controller.high_r3" valueReference="139" description="High region RST: coefficient of R&apos; (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="controller.high_r4" valueReference="140" description="High region RST: coefficient of R&apos; (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="controller.high_r5" valueReference="141" description="High region RST: coefficient of R&apos; (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="controller.high_r6" valueReference="142" description="High region RST: coefficient of R&apos; (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="controller.high_r7" valueReference="143" description="High region RST: coefficient of R&apos; (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="controller.high_r8" valueReference="144" description="High region RST: coefficient of R&apos; (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable name="controller.high_s0" valueReference="145" description="High region RST: coefficient of S (of q^-i), i = 0." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="1.342546497427199"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="controller.high_s1" valueReference="146" description="High region RST: coefficient of S (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="-2.555934848877006"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="controller.high_s2" valueReference="147" description="High region RST: coefficient of S (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
       <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="1.2191669879997578"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="controller.high_s3" valueReference="148" description="High region RST: coefficient of S (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable name="controller.high_s4" valueReference="149" description="High region RST: coefficient of S (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable name="controller.high_s5" valueReference="150" description="High region RST: coefficient of S (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable name="controller.high_s6" valueReference="151" description="High region RST: coefficient of S (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable name="controller.high_s7" valueReference="152" description="High region RST: coefficient of S (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable name="controller.high_s8" valueReference="153" description="High region RST: coefficient of S (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 155 -->
+    <ScalarVariable name="controller.high_t0" valueReference="154" description="High region RST: coefficient of T (of q^-i), i = 0." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 156 -->
+    <ScalarVariable name="controller.high_t1" valueReference="155" description="High region RST: coefficient of T (of q^-i), i = 1." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 157 -->
+    <ScalarVariable name="controller.high_t2" valueReference="156" description="High region RST: coefficient of T (of q^-i), i = 2." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 158 -->
+    <ScalarVariable name="controller.high_t3" valueReference="157" description="High region RST: coefficient of T (of q^-i), i = 3." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 159 -->
+    <ScalarVariable name="controller.high_t4" valueReference="158" description="High region RST: coefficient of T (of q^-i), i = 4." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 160 -->
+    <ScalarVariable name="controller.high_t5" valueReference="159" description="High region RST: coefficient of T (of q^-i), i = 5." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 161 -->
+    <ScalarVariable name="controller.high_t6" valueReference="160" description="High region RST: coefficient of T (of q^-i), i = 6." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 162 -->
+    <ScalarVariable name="controller.high_t7" valueReference="161" description="High region RST: coefficient of T (of q^-i), i = 7." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 163 -->
+    <ScalarVariable name="controller.high_t8" valueReference="162" description="High region RST: coefficient of T (of q^-i), i = 8." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="count/(rev/min)" min="-1000000.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

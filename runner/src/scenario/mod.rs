@@ -53,6 +53,12 @@ pub struct UnitSpec {
     /// Parameter values, by variable name.
     #[serde(default)]
     pub parameters: Values,
+    /// A parameter file (`airmotor design` writes them), relative to the scenario file; its
+    /// values come first, `parameters` and `start` override them.
+    pub parameters_file: Option<Spanned<String>>,
+    /// Where the file's names live in this unit (e.g. `controller.`); without it the file
+    /// must be for this unit's model.
+    pub parameters_prefix: Option<Spanned<String>>,
     /// Start values of any settable variable, by name.
     #[serde(default)]
     pub start: Values,
@@ -192,43 +198,8 @@ pub struct Scenario {
     pub log: Arc<Log>,
 }
 
-/// Line and column (1-based) of byte offset `at` in `text`.
-fn line_column(text: &str, at: usize) -> (usize, usize) {
-    let before = &text[..at.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rsplit('\n')
-        .next()
-        .map(|l| l.chars().count())
-        .unwrap_or(0)
-        + 1;
-    (line, column)
-}
-
-/// Edit distance, for "did you mean".
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// The closest of `candidates` to `name`, if it is close enough to be a likely typo.
-pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    candidates
-        .map(|c| (distance(name, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 3).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
+pub use crate::suggest::closest;
+use crate::suggest::line_column;
 
 /// Reads and checks a scenario, then imports and instantiates its units.
 pub struct Loader<'a> {
@@ -309,50 +280,38 @@ impl<'a> Loader<'a> {
         value: &toml::Value,
         span: std::ops::Range<usize>,
     ) -> Result<(usize, Value), ScenarioError> {
-        let ports = unit.ports();
-        let Some(index) = ports.iter().position(|p| p.name == name) else {
-            let hint = closest(name, ports.iter().map(|p| p.name.as_str()))
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
-            return Err(self.error(
-                span,
-                format!("unit `{}` has no variable `{name}`{hint}", unit.name()),
-            ));
+        crate::params_file::start_value(unit, name, value).map_err(|m| self.error(span, m))
+    }
+
+    /// The start values of a unit's `parameters_file`.
+    fn file_values(
+        &self,
+        base: &Path,
+        unit: &dyn Unit,
+        model_name: &str,
+        spec: &UnitSpec,
+    ) -> Result<Vec<(usize, Value)>, ScenarioError> {
+        let Some(file) = &spec.parameters_file else {
+            return Ok(Vec::new());
         };
-        let port = &ports[index];
-        if !matches!(port.direction, Direction::Parameter | Direction::Input) {
-            return Err(self.error(
-                span,
-                format!(
-                    "`{}.{name}` is an {:?}, not a parameter or input: it cannot be given a value",
-                    unit.name(),
-                    port.direction
-                )
-                .to_lowercase(),
-            ));
-        }
-        let converted = match (port.ty, value) {
-            (PortType::Float64, toml::Value::Float(x)) => Value::Number(*x),
-            (PortType::Float64, toml::Value::Integer(i)) => Value::Number(*i as f64),
-            (PortType::Int32, toml::Value::Integer(i)) if i32::try_from(*i).is_ok() => {
-                Value::Number(*i as f64)
-            }
-            (PortType::Boolean, toml::Value::Boolean(b)) => {
-                Value::Number(if *b { 1.0 } else { 0.0 })
-            }
-            (PortType::String, toml::Value::String(s)) => Value::Text(s.clone()),
-            (ty, v) => {
-                return Err(self.error(
-                    span,
-                    format!(
-                        "`{}.{name}` is {ty:?}; {} is not a {ty:?} value",
-                        unit.name(),
-                        v
-                    ),
-                ));
-            }
+        let (line, _) = line_column(&self.text, file.span().start);
+        let context = |e: crate::params_file::ParameterFileError| ScenarioError {
+            file: e.file,
+            line: e.line,
+            column: e.column,
+            message: format!(
+                "{} (parameters_file of unit `{}`, {}:{line})",
+                e.message,
+                unit.name(),
+                self.file.display()
+            ),
         };
-        Ok((index, converted))
+        let parsed =
+            crate::params_file::ParameterFile::read(&base.join(file.get_ref())).map_err(context)?;
+        let prefix = spec.parameters_prefix.as_ref().map(|p| p.get_ref().as_str());
+        parsed
+            .start_values(unit, model_name, prefix)
+            .map_err(context)
     }
 
     /// Imports the units and resolves everything; errors come before anything runs.
@@ -410,7 +369,19 @@ impl<'a> Loader<'a> {
         }
         let mut start_values = Vec::new();
         for (u, unit_spec) in spec.units.iter().enumerate() {
-            let mut values = Vec::new();
+            if let (Some(prefix), None) = (&unit_spec.parameters_prefix, &unit_spec.parameters_file)
+            {
+                return Err(self.error(
+                    prefix.span(),
+                    "parameters_prefix without parameters_file: give the file the prefix is for",
+                ));
+            }
+            let mut values = self.file_values(
+                &base,
+                units[u].as_ref(),
+                &fmus[u].description.model_name,
+                unit_spec,
+            )?;
             for table in [&unit_spec.parameters, &unit_spec.start] {
                 for (name, value) in table {
                     values.push(self.start_value(
