@@ -306,9 +306,14 @@ fn model_warnings(region: &str, plant: &Plant, source: &str, out: &mut Vec<Warni
                 kind: WarningKind::NonMinimumPhase,
                 message: format!(
                     "{source}: B has a zero at z = {} outside the unit circle (non-minimum \
-                     phase): pole assignment keeps it (it is never cancelled), so the response \
-                     starts the wrong way",
-                    format_root(z)
+                     phase): pole assignment keeps it in the loop (cancelling it would make the \
+                     controller unstable){}",
+                    format_root(z),
+                    if z.re > 0.0 {
+                        "; the response starts the wrong way"
+                    } else {
+                        ""
+                    }
                 ),
             });
         }

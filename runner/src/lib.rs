@@ -6,6 +6,7 @@
 
 pub mod criteria;
 pub mod csv;
+pub mod design;
 pub mod identify;
 pub mod import;
 pub mod master;

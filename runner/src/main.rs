@@ -127,6 +127,47 @@ enum Command {
         #[arg(long)]
         output_file: Option<PathBuf>,
     },
+    /// Design the speed controller from saved models and targets: writes a SpeedController
+    /// parameter file and prints the design report.
+    Design {
+        /// The targets file (TOML; docs/design.md). Flags below add to it or override it.
+        #[arg(long)]
+        targets: Option<PathBuf>,
+        /// The medium region's saved linear model.
+        #[arg(long)]
+        medium: Option<PathBuf>,
+        /// The high region's saved linear model.
+        #[arg(long)]
+        high: Option<PathBuf>,
+        /// The sample period the models were identified at, s (the controller runs at it).
+        #[arg(long)]
+        sample_period: Option<f64>,
+        /// Natural frequency of the dominant pair, rad/s (medium and high, where the targets
+        /// file gives none).
+        #[arg(long)]
+        natural_frequency: Option<f64>,
+        /// Damping of the dominant pair.
+        #[arg(long)]
+        damping: Option<f64>,
+        /// Or the 10-90 % rise time, s.
+        #[arg(long)]
+        rise_time: Option<f64>,
+        /// And the overshoot, %.
+        #[arg(long)]
+        overshoot: Option<f64>,
+        /// Auxiliary poles, z-plane, comma-separated (e.g. `0.8,0.8`).
+        #[arg(long, value_delimiter = ',')]
+        auxiliary: Vec<f64>,
+        /// T: `static` (T = S(1)), `dominant` or `poles` (T = P / B(1)).
+        #[arg(long)]
+        t: Option<String>,
+        /// Where to write the parameter file.
+        #[arg(long, default_value = "designed.toml")]
+        out: PathBuf,
+        /// Write the design report as JSON here.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Run a scenario file.
     Run {
         /// The scenario (TOML).
@@ -232,6 +273,83 @@ fn predict(
     Ok(0)
 }
 
+/// The options of `airmotor design` beside the targets file.
+struct DesignFlags<'a> {
+    medium: Option<&'a Path>,
+    high: Option<&'a Path>,
+    sample_period: Option<f64>,
+    natural_frequency: Option<f64>,
+    damping: Option<f64>,
+    rise_time: Option<f64>,
+    overshoot: Option<f64>,
+    auxiliary: &'a [f64],
+    t: Option<&'a str>,
+}
+
+/// `airmotor design`.
+fn design(
+    targets: Option<&Path>,
+    flags: &DesignFlags<'_>,
+    outputs: &airmotor_runner::design::Outputs,
+) -> Result<u8> {
+    use airmotor_runner::design::{RegionTargets, TargetsFile};
+    let (mut file, base) = match targets {
+        Some(p) => (
+            TargetsFile::read(p)?,
+            p.parent().map(Path::to_owned).unwrap_or_default(),
+        ),
+        None => (TargetsFile::default(), PathBuf::new()),
+    };
+    let cwd = std::env::current_dir().context("the current directory")?;
+    if flags.sample_period.is_some() {
+        file.sample_period = flags.sample_period;
+    }
+    let t_mode = flags
+        .t
+        .map(|t| {
+            serde_json::from_value(serde_json::Value::String(t.to_owned()))
+                .with_context(|| format!("--t {t}: use static, dominant or poles"))
+        })
+        .transpose()?;
+    for (flag, section) in [
+        (flags.medium, &mut file.medium),
+        (flags.high, &mut file.high),
+    ] {
+        if flag.is_none() && section.is_none() {
+            continue;
+        }
+        let s = section.get_or_insert_with(RegionTargets::default);
+        if let Some(m) = flag {
+            // A flag's path is relative to the current directory, not the targets file.
+            s.model = Some(cwd.join(m).display().to_string());
+        }
+        let given = s.natural_frequency.is_some() || s.rise_time.is_some();
+        if !given {
+            s.natural_frequency = flags.natural_frequency;
+            s.damping = flags.damping;
+            s.rise_time = flags.rise_time;
+            s.overshoot_percent = flags.overshoot;
+            if s.auxiliary.is_empty() {
+                s.auxiliary = flags.auxiliary.to_vec();
+            }
+        }
+        if t_mode.is_some() {
+            s.t = t_mode;
+        }
+    }
+    let source = targets
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "command-line targets".into());
+    let (outcome, notes) = airmotor_runner::design::run(&file, &base, outputs, &source)?;
+    print!("{}", airmotor_runner::design::report_text(&outcome, &notes));
+    eprintln!(
+        "{} parameters written to {}",
+        outcome.values.len(),
+        outputs.parameters.display()
+    );
+    Ok(0)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let log = Arc::new(Log::new(cli.log));
@@ -313,6 +431,37 @@ fn main() -> ExitCode {
             mode,
             output_file,
         } => predict(model, data, input, output, mode, output_file.as_deref()),
+        Command::Design {
+            targets,
+            medium,
+            high,
+            sample_period,
+            natural_frequency,
+            damping,
+            rise_time,
+            overshoot,
+            auxiliary,
+            t,
+            out,
+            report,
+        } => design(
+            targets.as_deref(),
+            &DesignFlags {
+                medium: medium.as_deref(),
+                high: high.as_deref(),
+                sample_period: *sample_period,
+                natural_frequency: *natural_frequency,
+                damping: *damping,
+                rise_time: *rise_time,
+                overshoot: *overshoot,
+                auxiliary,
+                t: t.as_deref(),
+            },
+            &airmotor_runner::design::Outputs {
+                parameters: out.clone(),
+                report: report.clone(),
+            },
+        ),
         Command::Run { scenario, out } => {
             let stem = scenario
                 .file_stem()

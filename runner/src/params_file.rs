@@ -90,8 +90,8 @@ impl ParameterFile {
             column,
             message,
         };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| fail(1, 1, format!("cannot read: {e}")))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| fail(1, 1, format!("cannot read: {e}")))?;
         let raw: Raw = toml::from_str(&text).map_err(|e| {
             let (line, column) = line_column(&text, e.span().map_or(0, |s| s.start));
             fail(
@@ -246,7 +246,13 @@ mod tests {
             ("tiny".to_owned(), toml::Value::Float(-7.859_140e-14)),
             ("medium_t_from_s".to_owned(), toml::Value::Boolean(false)),
         ];
-        write(&path, "SpeedController", &["made by a test".into()], &values).expect("write");
+        write(
+            &path,
+            "SpeedController",
+            &["made by a test".into()],
+            &values,
+        )
+        .expect("write");
         let f = ParameterFile::read(&path).expect("read");
         assert_eq!(f.model, "SpeedController");
         for (name, value) in &values {
@@ -260,7 +266,12 @@ mod tests {
         let dir = tempfile::tempdir().expect("temp dir");
         let path = dir.path().join("p.toml");
         std::fs::write(&path, "[parameters]\nkp = 1.0\n").expect("write");
-        let e = ParameterFile::read(&path).expect_err("no model").to_string();
-        assert!(e.contains("model = \\\"NAME\\\"") || e.contains("model = \"NAME\""), "{e}");
+        let e = ParameterFile::read(&path)
+            .expect_err("no model")
+            .to_string();
+        assert!(
+            e.contains("model = \\\"NAME\\\"") || e.contains("model = \"NAME\""),
+            "{e}"
+        );
     }
 }

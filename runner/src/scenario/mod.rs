@@ -308,7 +308,10 @@ impl<'a> Loader<'a> {
         };
         let parsed =
             crate::params_file::ParameterFile::read(&base.join(file.get_ref())).map_err(context)?;
-        let prefix = spec.parameters_prefix.as_ref().map(|p| p.get_ref().as_str());
+        let prefix = spec
+            .parameters_prefix
+            .as_ref()
+            .map(|p| p.get_ref().as_str());
         parsed
             .start_values(unit, model_name, prefix)
             .map_err(context)
