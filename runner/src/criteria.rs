@@ -28,6 +28,9 @@ pub struct CriterionSpec {
     pub op: Option<String>,
     /// Bound for signal metrics.
     pub bound: Option<f64>,
+    /// For signal metrics: publishes the measured value as `metrics.<id>` in the summary, so
+    /// that later `check`s can compare two runs (`metrics.aw < 0.5 * metrics.plain`).
+    pub id: Option<String>,
 }
 
 /// The outcome of one criterion.

@@ -93,6 +93,8 @@ pub struct Summary {
     pub identify: BTreeMap<String, ModelReport>,
     /// Order-selection tables.
     pub order_selection: Vec<OrderTable>,
+    /// Signal metrics published by criteria with an `id`, by id.
+    pub metrics: BTreeMap<String, serde_json::Value>,
     /// Criteria and their outcome.
     pub criteria: Vec<CriterionResult>,
     /// Whether every criterion passed.
@@ -186,6 +188,7 @@ pub fn run_loaded(
         log,
         identify: BTreeMap::new(),
         order_selection: Vec::new(),
+        metrics: BTreeMap::new(),
         criteria: Vec::new(),
         passed: true,
     };
@@ -203,7 +206,7 @@ pub fn run_loaded(
         }
         summary.order_selection.extend(tables);
     }
-    let value = serde_json::to_value(&summary).unwrap_or_default();
+    let mut value = serde_json::to_value(&summary).unwrap_or_default();
     for (i, c) in scenario.spec.criteria.iter().enumerate() {
         let name = c
             .name
@@ -247,6 +250,29 @@ pub fn run_loaded(
                 }));
             }
         };
+        if let Some(id) = &c.id {
+            let bad = |message: String| {
+                RunError::Criterion(crate::criteria::CriterionError {
+                    name: name.clone(),
+                    message,
+                })
+            };
+            if c.signal.is_none() {
+                return Err(bad(format!(
+                    "id = \"{id}\": only a signal criterion publishes a metric"
+                )));
+            }
+            if id.is_empty() || !id.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_') {
+                return Err(bad(format!(
+                    "id = \"{id}\": use letters, digits and `_` (it becomes the path metrics.{id})"
+                )));
+            }
+            if summary.metrics.contains_key(id) {
+                return Err(bad(format!("id = \"{id}\": two criteria publish this id")));
+            }
+            summary.metrics.insert(id.clone(), result.measured.clone());
+            value["metrics"][id.as_str()] = result.measured.clone();
+        }
         summary.passed &= result.pass;
         summary.criteria.push(result);
     }

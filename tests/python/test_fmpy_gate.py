@@ -1,5 +1,5 @@
-"""FMPy gate: our six packaged FMUs (FMI 2.0 and 3.0 x AirMotor, SpeedController,
-AirMotorServo) and the C test FMUs of the tests crate (Counter FMI 2.0, Integrator FMI 3.0,
+"""FMPy gate: our ten packaged FMUs (FMI 2.0 and 3.0 x AirMotor, SpeedController,
+AirMotorServo, LinearSystem, PiController) and the C test FMUs of the tests crate (Counter FMI 2.0, Integrator FMI 3.0,
 Trivial FMI 2.0) checked against an independent importer, FMPy.
 
 For every one of our FMUs:
@@ -43,7 +43,7 @@ from fmpy.validation import validate_fmu
 
 ROOT = Path(__file__).resolve().parents[2]
 VERSIONS = ("fmi2", "fmi3")
-MODELS = ("AirMotor", "SpeedController", "AirMotorServo")
+MODELS = ("AirMotor", "SpeedController", "AirMotorServo", "LinearSystem", "PiController")
 CASES = [pytest.param(v, m, id=f"{v}-{m}") for v in VERSIONS for m in MODELS]
 # The C test FMUs of tests/c_fmus, by name: their FMI version.
 C_FMUS = {"Counter": "fmi2", "Integrator": "fmi3", "Trivial": "fmi2"}
@@ -212,6 +212,24 @@ def air_motor_servo_input(t: np.ndarray, h: float, md) -> np.ndarray:
     )
 
 
+def linear_system_input(t: np.ndarray, h: float, md) -> np.ndarray:
+    rng = np.random.default_rng(SEED + 5)
+    return structured(t, {"u": prbs_hold(rng, len(t), -1.0, 2.0, max(1, int(round(0.2 / h))))})
+
+
+def pi_controller_input(t: np.ndarray, h: float, md) -> np.ndarray:
+    """A set-point staircase and a measurement that lags it, so the output saturates at times
+    and the integral has to be held back."""
+    rng = np.random.default_rng(SEED + 6)
+    setpoint = staircase(len(t), [0.1, -0.05, 0.2])
+    measured = np.convolve(setpoint, np.full(500, 1.0 / 500), mode="full")[: len(t)]
+    dither = prbs_hold(rng, len(t), -0.01, 0.01, max(1, int(round(0.05 / h))))
+    return structured(
+        t,
+        {"setpoint": setpoint, "measurement": measured + dither, "feed_forward": np.full(len(t), 0.01)},
+    )
+
+
 def counter_input(t: np.ndarray, h: float, md) -> np.ndarray:
     """`enabled` (a discrete Boolean) switching on communication points only: FMPy would add
     a step at a switch between them, which the runner does not."""
@@ -238,6 +256,8 @@ INPUTS = {
     "AirMotor": air_motor_input,
     "SpeedController": speed_controller_input,
     "AirMotorServo": air_motor_servo_input,
+    "LinearSystem": linear_system_input,
+    "PiController": pi_controller_input,
     "Counter": counter_input,
     "Integrator": off_grid_input("u", SEED + 3),
     "Trivial": off_grid_input("u", SEED + 4),
@@ -395,6 +415,14 @@ START_VALUE_CASES = {
         ["speed", "chamber_pressure", "valve_command", "supply_pressure", "inertia"],
     ),
     "Counter": (["enabled"], {"period": 0.05, "label": "gate"}, ["x", "counter", "period", "enabled"]),
+    # G(s) = 2 / (s^2 + 0.8 s + 4) instead of the default integrator.
+    "LinearSystem": (["u"], {"order": 2, "num0": 2.0, "den0": 4.0, "den1": 0.8, "den2": 1.0}, ["y", "u", "order"]),
+    # Back-calculation instead of conditional integration.
+    "PiController": (
+        ["setpoint", "measurement"],
+        {"antiwindup": 2, "tracking_time": 0.05, "kp": 1.5},
+        ["u", "integral", "error", "antiwindup"],
+    ),
     "Integrator": ([], {"h": 0.003, "k": 7, "u": -0.5, "name": "gate"}, ["n", "y", "k", "positive"]),
 }
 
@@ -405,6 +433,8 @@ START_VALUE_CASES = {
         pytest.param("fmi2", "AirMotor", id="fmi2-AirMotor"),
         pytest.param("fmi3", "AirMotor", id="fmi3-AirMotor"),
         pytest.param("fmi2", "Counter", id="fmi2-Counter"),
+        pytest.param("fmi3", "LinearSystem", id="fmi3-LinearSystem"),
+        pytest.param("fmi2", "PiController", id="fmi2-PiController"),
         pytest.param("fmi3", "Integrator", id="fmi3-Integrator"),
     ],
 )
