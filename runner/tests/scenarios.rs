@@ -208,3 +208,18 @@ fn the_nonlinear_study_beats_the_linear_models_reproducibly() {
     let table = String::from_utf8(read(&a, "comparison.md")).expect("utf8");
     assert!(table.contains("| low_rrbf | rrbf |") && table.contains("| low_armax | armax |"));
 }
+
+#[test]
+fn the_anti_windup_example_overshoots_less_with_either_scheme() {
+    let finished = run(&root().join("scenarios/pi_antiwindup.toml")).expect("anti-windup");
+    let s = &finished.summary;
+    assert!(s.passed, "{:?}", s.criteria);
+    let m = |id: &str| s.metrics[id].as_f64().expect("number");
+    assert!(m("plain_overshoot") > 50.0, "{:?}", s.metrics);
+    for id in ["conditional_overshoot", "backcalc_overshoot"] {
+        assert!(m(id) < 10.0, "{id}: {:?}", s.metrics);
+    }
+    // The runs are bit-identical from run to run.
+    let again = run(&root().join("scenarios/pi_antiwindup.toml")).expect("again");
+    assert_eq!(finished.rows, again.rows);
+}
