@@ -8,7 +8,9 @@
 # benches/peers_identify.py and peers_validate.py time numpy on the same jobs, and
 # benches/report_identify.py appends its section. Then the nonlinear identification part: criterion runs runner/benches/narx_ols.rs, narx_anfis.rs and
 # narx_grnn_mlp.rs, benches/peers_narx.py times the Python peers (SysIdentPy, anfis-toolbox,
-# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section last.
+# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section. Last, the
+# control design: criterion runs design/benches/design.rs, benches/peers_design.py times numpy and
+# python-control on the same designs, and benches/report_design.py writes its section.
 # Needs .venv (created by scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -48,3 +50,8 @@ done
 .venv/bin/python benches/peers_narx.py --json "$TARGET/bench/peers_narx.json"
 .venv/bin/python benches/report_narx.py --peers "$TARGET/bench/peers_narx.json" \
     --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$NARX_LOAD"
+DESIGN_LOAD=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || true)
+cargo bench -p airmotor-design --bench design -- --warm-up-time 1 --measurement-time 3
+.venv/bin/python benches/peers_design.py --json "$TARGET/bench/peers_design.json"
+.venv/bin/python benches/report_design.py --peers "$TARGET/bench/peers_design.json" \
+    --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$DESIGN_LOAD"

@@ -220,18 +220,6 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     0.5 * (a + b)
 }
 
-/// Refines the minimum of `f` at grid index `k` of `w` between its neighbours.
-fn refine_min(f: &impl Fn(f64) -> f64, w: &[f64], values: &[f64], k: usize) -> (f64, f64) {
-    let a = if k == 0 { w[0] * 0.5 } else { w[k - 1] };
-    let b = if k + 1 == w.len() { w[k] } else { w[k + 1] };
-    let (x, fx) = golden_min(f, a, b);
-    if fx <= values[k] {
-        (x, fx)
-    } else {
-        (w[k], values[k])
-    }
-}
-
 /// Index of the smallest value.
 fn argmin(values: &[f64]) -> usize {
     (0..values.len())
@@ -252,25 +240,56 @@ pub fn analyse(a: &Poly, bd: &Poly, r: &Poly, s: &Poly, ts: f64, n: usize) -> Ro
     let max_pole_modulus = poles.iter().map(|p| p.modulus).fold(0.0, f64::max);
     let n = n.max(8);
     let w: Vec<f64> = (1..=n).map(|k| PI * k as f64 / n as f64).collect();
-    let at: Vec<At> = w.iter().map(|&x| lp.at(x)).collect();
-    let l: Vec<Complex> = at.iter().map(At::l).collect();
+    // One pass over the grid, without a division, square root or transcendental function per
+    // point: z^-1 = exp(-i w_k) by rotation from an exact anchor every 64 points (drift below
+    // 1e-14), and every figure as a square or a sign. The refinements below evaluate exactly.
+    let rotation = Complex::from_polar(1.0, -PI / n as f64);
+    let mut zinv = Complex::new(1.0, 0.0);
+    let mut dist = Vec::with_capacity(n);
+    let mut sup = Vec::with_capacity(n);
+    let mut typ = Vec::with_capacity(n);
+    let mut above = Vec::with_capacity(n);
+    let mut im_sign = Vec::with_capacity(n);
+    for (k, &x) in w.iter().enumerate() {
+        zinv = if (k + 1) % 64 == 0 {
+            let (sin, cos) = x.sin_cos();
+            Complex::new(cos, -sin)
+        } else {
+            zinv * rotation
+        };
+        let (num, den, a_s) = (
+            horner(&lp.num, zinv),
+            horner(&lp.den, zinv),
+            horner(&lp.a_s, zinv),
+        );
+        let (pn, dn) = ((num + den).norm_sqr(), den.norm_sqr());
+        dist.push(pn / dn);
+        sup.push(-a_s.norm_sqr() / pn);
+        typ.push(-num.norm_sqr() / pn);
+        above.push(num.norm_sqr() >= dn);
+        // Im L has the sign of Im(num conj(den)).
+        im_sign.push((num * den.conj()).im);
+    }
 
     // Modulus margin min |1 + L|, and the peaks of |Sup| and |Typ| (maxima: minimise the
-    // negative).
-    let dist: Vec<f64> = at.iter().map(At::distance).collect();
-    let (w_mod, modulus_margin) =
-        refine_min(&|x: f64| lp.at(x).distance(), &w, &dist, argmin(&dist));
-    let sup: Vec<f64> = at.iter().map(|v| -v.sup()).collect();
-    let input_sensitivity_peak = -refine_min(&|x: f64| -lp.at(x).sup(), &w, &sup, argmin(&sup)).1;
-    let typ: Vec<f64> = at.iter().map(|v| -v.typ()).collect();
-    let complementary_peak = -refine_min(&|x: f64| -lp.at(x).typ(), &w, &typ, argmin(&typ)).1;
+    // negative), each refined between the neighbours of its best grid point.
+    let refine = |f: &dyn Fn(f64) -> f64, values: &[f64]| {
+        let k = argmin(values);
+        let a = if k == 0 { w[0] * 0.5 } else { w[k - 1] };
+        let b = if k + 1 == w.len() { w[k] } else { w[k + 1] };
+        let (x, fx) = golden_min(f, a, b);
+        let fk = f(w[k]);
+        if fx <= fk { (x, fx) } else { (w[k], fk) }
+    };
+    let (w_mod, modulus_margin) = refine(&|x: f64| lp.at(x).distance(), &dist);
+    let input_sensitivity_peak = -refine(&|x: f64| -lp.at(x).sup(), &sup).1;
+    let complementary_peak = -refine(&|x: f64| -lp.at(x).typ(), &typ).1;
 
     // Gain crossovers (|L| = 1): phase and delay margins.
     let mag = |x: f64| lp.l(x).norm_sqr().ln();
     let (mut phase_margin, mut w_gc, mut delay_margin) = (f64::INFINITY, f64::NAN, f64::INFINITY);
     for k in 1..n {
-        let (m0, m1) = (l[k - 1].norm_sqr() >= 1.0, l[k].norm_sqr() >= 1.0);
-        if m0 != m1 {
+        if above[k - 1] != above[k] {
             let wc = bisect(mag, w[k - 1], w[k]);
             // 180 deg + arg L, wrapped into (-180, 180].
             let mut pm = lp.l(wc).arg() + PI;
@@ -309,7 +328,7 @@ pub fn analyse(a: &Poly, bd: &Poly, r: &Poly, s: &Poly, ts: f64, n: usize) -> Ro
     // Interior crossings; the last interval ends at the Nyquist frequency, where L is real in
     // exact arithmetic (only rounding decides the sign of its imaginary part there).
     for k in 1..n - 1 {
-        let (i0, i1) = (l[k - 1].im, l[k].im);
+        let (i0, i1) = (im_sign[k - 1], im_sign[k]);
         if i0 != 0.0 && (i0 < 0.0) != (i1 < 0.0) {
             let x = bisect(im, w[k - 1], w[k]);
             crossing(x, lp.l(x));
