@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The project's test command (the README's): formatting, the six packaged FMUs, the committed
+# The project's test command (the README's): formatting, the ten packaged FMUs, the committed
 # modelDescription files, every Rust test (including the end-to-end tests that load the
 # packaged FMUs), clippy, and the FMPy gate (tests/python) in a pinned virtualenv at .venv.
 # Needs only the Rust toolchain, a C compiler and Python 3.11 with pip; pip reaches PyPI the
