@@ -285,6 +285,25 @@ def splice(text: str, new: list[str], heading: str, before: str | None = None) -
     return "\n".join(lines[:start] + new + tail)
 
 
+def session_loads(loads: dict[str, list[float] | None]) -> tuple[dict[str, list[float] | None], float]:
+    """The load averages a section names, with the report's own added, and their peak (the
+    largest 1 or 5 min average)."""
+    loads = dict(loads)
+    try:
+        loads["report"] = [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        pass
+    return loads, max((max(load[:2]) for load in loads.values() if load), default=0.0)
+
+
+def code_version(*paths: str) -> str:
+    """The commit, and whether `paths` have uncommitted changes."""
+    dirty = command("git", "status", "--porcelain", "--", *paths)
+    return command("git", "rev-parse", "--short", "HEAD") + (
+        " + uncommitted changes" if dirty not in ("", "unknown") else ""
+    )
+
+
 def parse_load(text: str | None) -> list[float] | None:
     """`--criterion-load`'s text (as /proc/loadavg writes it) as the 1, 5, 15 min averages."""
     return [float(v) for v in text.split()[:3]] if text else None

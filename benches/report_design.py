@@ -23,6 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from report import (  # noqa: E402
     ROOT,
+    code_version,
     command,
     cpu_model,
     criterion_median,
@@ -32,6 +33,7 @@ from report import (  # noqa: E402
     load_json,
     load_note,
     parse_load,
+    session_loads,
     write_section,
 )
 
@@ -71,20 +73,14 @@ def section(criterion: Path, since: float, peers: dict, criterion_load: list[flo
             sys.exit(f"{key} missing from peers_design.py's JSON: rerun benches/peers_design.py")
         return res[key]
 
-    loads = {
-        "before the criterion run": criterion_load,
-        "before the peers": meta.get("load_average_start"),
-        "after them": meta.get("load_average_end"),
-    }
-    try:
-        loads["report"] = [round(v, 2) for v in os.getloadavg()]
-    except OSError:
-        pass
-    peak = max((max(load[:2]) for load in loads.values() if load), default=0.0)
-    dirty = command("git", "status", "--porcelain", "--", "design", "benches")
-    commit = command("git", "rev-parse", "--short", "HEAD") + (
-        " + uncommitted changes" if dirty not in ("", "unknown") else ""
+    loads, peak = session_loads(
+        {
+            "before the criterion run": criterion_load,
+            "before the peers": meta.get("load_average_start"),
+            "after them": meta.get("load_average_end"),
+        }
     )
+    commit = code_version("design", "benches")
     lines = [
         "",
         HEADING,

@@ -47,7 +47,9 @@ pub enum OutputUnits {
     Rpm,
 }
 
-/// A region's section of the targets file.
+/// A region's section of the targets file (`[medium]`, `[high]`, `[low]`): the model, the
+/// dominant pair (or rise time and overshoot), and what only the RST regions (auxiliary
+/// poles, `t`, `observer`) or only the low region (PI gains, anti-windup) take.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RegionTargets {
@@ -63,43 +65,73 @@ pub struct RegionTargets {
     pub rise_time: Option<f64>,
     /// And the overshoot, %.
     pub overshoot_percent: Option<f64>,
-    /// Auxiliary poles, z-plane.
+    /// RST: auxiliary poles, z-plane.
     #[serde(default)]
     pub auxiliary: Vec<f64>,
-    /// Auxiliary poles as time constants, s.
+    /// RST: auxiliary poles as time constants, s.
     #[serde(default)]
     pub auxiliary_time_constants: Vec<f64>,
-    /// `static` (T = S(1)), `dominant` or `poles`.
+    /// RST: `static` (T = S(1)), `dominant` or `poles`.
     pub t: Option<TMode>,
-    /// Use the model's C as the observer polynomial.
+    /// RST: use the model's C as the observer polynomial.
     #[serde(default)]
     pub observer: bool,
+    /// Low: the PI's kp given outright.
+    pub kp: Option<f64>,
+    /// Low: and ki.
+    pub ki: Option<f64>,
+    /// Low: `conditional` (default) or `back_calculation`.
+    pub anti_windup: Option<String>,
+    /// Low: back-calculation's tracking time, s (default kp / ki).
+    pub tracking_time: Option<f64>,
 }
 
-/// The low region's section.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct LowTargets {
-    /// The linear model file (for the PI's placement and margins).
-    pub model: Option<String>,
-    /// The model's sample period, s.
-    pub sample_period: Option<f64>,
-    /// Natural frequency of the PI's pair, rad/s.
-    pub natural_frequency: Option<f64>,
-    /// Its damping.
-    pub damping: Option<f64>,
-    /// Or: rise time, s.
-    pub rise_time: Option<f64>,
-    /// And overshoot, %.
-    pub overshoot_percent: Option<f64>,
-    /// Or gains given outright: kp.
-    pub kp: Option<f64>,
-    /// And ki.
-    pub ki: Option<f64>,
-    /// `conditional` (default) or `back_calculation`.
-    pub anti_windup: Option<String>,
-    /// Back-calculation's tracking time, s (default kp / ki).
-    pub tracking_time: Option<f64>,
+impl RegionTargets {
+    /// Refuses the keys that belong to the other kind of region.
+    fn check_keys(&self, section: &str) -> Result<(), DesignCliError> {
+        let low = section == "low";
+        let misplaced = if low {
+            [
+                ("auxiliary", !self.auxiliary.is_empty()),
+                (
+                    "auxiliary_time_constants",
+                    !self.auxiliary_time_constants.is_empty(),
+                ),
+                ("t", self.t.is_some()),
+                ("observer", self.observer),
+            ]
+            .into_iter()
+            .find(|(_, given)| *given)
+            .map(|(k, _)| (k, "a PI places exactly the two dominant poles"))
+        } else {
+            [
+                ("kp", self.kp.is_some()),
+                ("ki", self.ki.is_some()),
+                ("anti_windup", self.anti_windup.is_some()),
+                ("tracking_time", self.tracking_time.is_some()),
+            ]
+            .into_iter()
+            .find(|(_, given)| *given)
+            .map(|(k, _)| (k, "only the [low] section's PI takes it"))
+        };
+        match misplaced {
+            Some((key, why)) => Err(DesignCliError(format!("[{section}] {key}: {why}"))),
+            None => Ok(()),
+        }
+    }
+
+    /// The section's pole targets, or `None` when it gives none.
+    fn poles(&self, section: &str) -> Result<Option<PoleTargets>, DesignCliError> {
+        pole_targets(
+            section,
+            self.natural_frequency,
+            self.damping,
+            self.rise_time,
+            self.overshoot_percent,
+            &self.auxiliary,
+            &self.auxiliary_time_constants,
+        )
+    }
 }
 
 /// The feed-forward section: where the static map comes from.
@@ -167,7 +199,7 @@ pub struct TargetsFile {
     /// High region.
     pub high: Option<RegionTargets>,
     /// Low region.
-    pub low: Option<LowTargets>,
+    pub low: Option<RegionTargets>,
     /// Feed-forward.
     pub feed_forward: Option<FeedForwardTargets>,
     /// Schedule.
@@ -451,6 +483,7 @@ pub fn request_from_targets(
     let path_of = |p: &str| base.join(p);
     for (name, section) in [("medium", &t.medium), ("high", &t.high)] {
         let Some(s) = section else { continue };
+        s.check_keys(name)?;
         let model = s.model.as_ref().ok_or_else(|| {
             DesignCliError(format!(
                 "[{name}]: `model` is missing (a saved linear model)"
@@ -458,16 +491,7 @@ pub fn request_from_targets(
         })?;
         let path = path_of(model);
         let plant = linear_plant(&path, name, s.sample_period.unwrap_or(ts), &units)?;
-        let poles = pole_targets(
-            name,
-            s.natural_frequency,
-            s.damping,
-            s.rise_time,
-            s.overshoot_percent,
-            &s.auxiliary,
-            &s.auxiliary_time_constants,
-        )?
-        .ok_or_else(|| {
+        let poles = s.poles(name)?.ok_or_else(|| {
             DesignCliError(format!(
                 "[{name}]: no targets: give natural_frequency and damping (or rise_time and \
                  overshoot_percent)"
@@ -492,6 +516,7 @@ pub fn request_from_targets(
         }
     }
     if let Some(l) = &t.low {
+        l.check_keys("low")?;
         let (plant, source) = match &l.model {
             Some(m) => {
                 let path = path_of(m);
@@ -510,15 +535,7 @@ pub fn request_from_targets(
             }
             None => (None, "given gains".to_owned()),
         };
-        let targets = pole_targets(
-            "low",
-            l.natural_frequency,
-            l.damping,
-            l.rise_time,
-            l.overshoot_percent,
-            &[],
-            &[],
-        )?;
+        let targets = l.poles("low")?;
         let gains = match (l.kp, l.ki) {
             (Some(kp), Some(ki)) => Some(PiGains { kp, ki }),
             (None, None) => None,
