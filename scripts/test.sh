@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The project's test command (the README's): formatting, the six packaged FMUs, the committed
+# The project's test command (the README's): formatting, the ten packaged FMUs, the committed
 # modelDescription files, every Rust test (including the end-to-end tests that load the
 # packaged FMUs and the hardware adapter's tests against libmodbus and mbpoll), clippy, and the
 # Python peers (tests/python: FMPy, pymodbus, ...) in a pinned virtualenv at .venv.

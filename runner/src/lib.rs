@@ -6,14 +6,17 @@
 
 pub mod criteria;
 pub mod csv;
+pub mod design;
 #[cfg(feature = "hardware")]
 pub mod hardware;
 pub mod identify;
 pub mod import;
 pub mod master;
+pub mod params_file;
 pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod simulate;
+pub mod suggest;
 pub mod unit;
 pub mod validate;
