@@ -1,20 +1,25 @@
 //! The airmotor runner: imports any FMI 2.0 / 3.0 co-simulation FMU and runs scenario files.
 //!
 //! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
-//! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
+//! (imported FMUs, devices through the hardware adapter) stepped by the [`master`] -> [`record`]ed
 //! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
 
 pub mod criteria;
 pub mod csv;
+pub mod design;
+#[cfg(feature = "hardware")]
+pub mod hardware;
 pub mod identify;
 pub mod import;
 pub mod input;
 pub mod master;
 pub mod me;
+pub mod params_file;
 pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod simulate;
 pub mod solver;
+pub mod suggest;
 pub mod unit;
 pub mod validate;

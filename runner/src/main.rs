@@ -9,7 +9,8 @@ use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Interface, Log};
 use airmotor_runner::me::SolverOptions;
 use airmotor_runner::record::write_atomic;
-use airmotor_runner::run::run_scenario;
+use airmotor_runner::run::run_scenario_with;
+use airmotor_runner::scenario::HardwareChoice;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
 use airmotor_runner::solver::SolverKind;
 use airmotor_runner::validate::predict::Mode;
@@ -18,6 +19,10 @@ use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+
+#[cfg(feature = "hardware")]
+#[path = "cli/rig.rs"]
+mod rig;
 
 /// Import FMI co-simulation FMUs, run scenario files, identify and validate models.
 #[derive(Parser)]
@@ -56,9 +61,15 @@ enum Command {
         /// Where to write the results (default: `<model>_out.csv`).
         #[arg(long)]
         output_file: Option<PathBuf>,
-        /// A start value, `NAME=VALUE` (repeatable).
+        /// A start value, `NAME=VALUE` (repeatable; applied after --parameters-file).
         #[arg(long = "start-value", value_name = "NAME=VALUE")]
         start_values: Vec<String>,
+        /// Start values from a parameter file (what `airmotor design` writes).
+        #[arg(long)]
+        parameters_file: Option<PathBuf>,
+        /// Where the file's names live in the FMU, e.g. `controller.` for AirMotorServo.
+        #[arg(long)]
+        parameters_prefix: Option<String>,
         /// A variable to record (repeatable; default: every output).
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
@@ -136,6 +147,47 @@ enum Command {
         #[arg(long)]
         output_file: Option<PathBuf>,
     },
+    /// Design the speed controller from saved models and targets: writes a SpeedController
+    /// parameter file and prints the design report.
+    Design {
+        /// The targets file (TOML; docs/design.md). Flags below add to it or override it.
+        #[arg(long)]
+        targets: Option<PathBuf>,
+        /// The medium region's saved linear model.
+        #[arg(long)]
+        medium: Option<PathBuf>,
+        /// The high region's saved linear model.
+        #[arg(long)]
+        high: Option<PathBuf>,
+        /// The sample period the models were identified at, s (the controller runs at it).
+        #[arg(long)]
+        sample_period: Option<f64>,
+        /// Natural frequency of the dominant pair, rad/s (medium and high, where the targets
+        /// file gives none).
+        #[arg(long)]
+        natural_frequency: Option<f64>,
+        /// Damping of the dominant pair.
+        #[arg(long)]
+        damping: Option<f64>,
+        /// Or the 10-90 % rise time, s.
+        #[arg(long)]
+        rise_time: Option<f64>,
+        /// And the overshoot, %.
+        #[arg(long)]
+        overshoot: Option<f64>,
+        /// Auxiliary poles, z-plane, comma-separated (e.g. `0.8,0.8`).
+        #[arg(long, value_delimiter = ',')]
+        auxiliary: Vec<f64>,
+        /// T: `static` (T = S(1)), `dominant` or `poles` (T = P / B(1)).
+        #[arg(long)]
+        t: Option<String>,
+        /// Where to write the parameter file.
+        #[arg(long, default_value = "designed.toml")]
+        out: PathBuf,
+        /// Write the design report as JSON here.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Run a scenario file.
     Run {
         /// The scenario (TOML).
@@ -143,6 +195,103 @@ enum Command {
         /// Output folder (default: `out/<scenario name>`).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace unit UNIT by the device described in DEVICE.toml, at HOST:PORT when given
+        /// (repeatable); the run is then paced in real time at the experiment's step.
+        #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml[@HOST:PORT]")]
+        hardware: Vec<String>,
+        /// Stop the experiment at T s instead of the scenario's stop time (a shortened run).
+        #[arg(long, value_name = "T")]
+        stop_time: Option<f64>,
+        /// Run the devices' link threads SCHED_FIFO with memory locked (where the process may).
+        #[arg(long)]
+        realtime: bool,
+        /// Check the scenario, device files, register maps and connections, and say what a run
+        /// would do; write nothing and talk to no device.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// The rig emulator and the probe (Modbus TCP).
+    #[cfg(feature = "hardware")]
+    Rig {
+        #[command(subcommand)]
+        command: RigCommand,
+    },
+}
+
+#[cfg(feature = "hardware")]
+#[derive(Subcommand)]
+enum RigCommand {
+    /// Serve a plant FMU stepped in real time behind a Modbus TCP server laid out by a device
+    /// file (the same register map the adapter uses).
+    Serve {
+        /// The plant FMU (e.g. target/fmu/fmi3/AirMotor.fmu).
+        #[arg(long)]
+        fmu: PathBuf,
+        /// The device file whose register map to serve.
+        #[arg(long)]
+        device: PathBuf,
+        /// TCP port (0: any free port; the address is printed on the first line).
+        #[arg(long, default_value_t = 5020)]
+        port: u16,
+        /// Address to listen on.
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: String,
+        /// The plant's step in real time, s.
+        #[arg(long, default_value_t = 0.001)]
+        step: f64,
+        /// Stop after this many seconds (default: run until SIGINT / SIGTERM).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// A start value or parameter of the FMU, `NAME=VALUE` (repeatable).
+        #[arg(long = "start-value", value_name = "NAME=VALUE")]
+        start_values: Vec<String>,
+        /// Run the plant's loop SCHED_FIFO with memory locked.
+        #[arg(long)]
+        realtime: bool,
+        /// Print one line per write received (`write holding 0 850`).
+        #[arg(long)]
+        log_writes: bool,
+        /// Fault injection: answer every request after the N-th late by --delay-ms.
+        #[arg(long, value_name = "N")]
+        delay_after: Option<u64>,
+        /// Fault injection: how late, ms.
+        #[arg(long, default_value_t = 0.0)]
+        delay_ms: f64,
+        /// Fault injection: stop answering after N requests.
+        #[arg(long, value_name = "N")]
+        stop_after: Option<u64>,
+        /// Fault injection: close the connection on each request after the N-th.
+        #[arg(long, value_name = "N")]
+        drop_after: Option<u64>,
+        /// Fault injection: answer with --exception-code after N requests.
+        #[arg(long, value_name = "N")]
+        exception_after: Option<u64>,
+        /// Fault injection: the exception code.
+        #[arg(long, default_value_t = 4)]
+        exception_code: u8,
+    },
+    /// Time a device's requests: round trip median / p99 / max over N cycles.
+    Probe {
+        /// HOST:PORT (overrides the device file's connection).
+        address: String,
+        /// The device file.
+        #[arg(long)]
+        device: PathBuf,
+        /// Cycles to time.
+        #[arg(long, default_value_t = 1000)]
+        count: usize,
+        /// Time between cycles, ms (0: back to back).
+        #[arg(long, default_value_t = 0.0)]
+        interval_ms: f64,
+        /// Time the whole cycle, writing the safe values (default: only the reads).
+        #[arg(long)]
+        exchange: bool,
+        /// Per-request timeout, ms.
+        #[arg(long, default_value_t = 100.0)]
+        timeout_ms: f64,
+        /// Write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
 }
 
@@ -241,6 +390,83 @@ fn predict(
     Ok(0)
 }
 
+/// The options of `airmotor design` beside the targets file.
+struct DesignFlags<'a> {
+    medium: Option<&'a Path>,
+    high: Option<&'a Path>,
+    sample_period: Option<f64>,
+    natural_frequency: Option<f64>,
+    damping: Option<f64>,
+    rise_time: Option<f64>,
+    overshoot: Option<f64>,
+    auxiliary: &'a [f64],
+    t: Option<&'a str>,
+}
+
+/// `airmotor design`.
+fn design(
+    targets: Option<&Path>,
+    flags: &DesignFlags<'_>,
+    outputs: &airmotor_runner::design::Outputs,
+) -> Result<u8> {
+    use airmotor_runner::design::{RegionTargets, TargetsFile};
+    let (mut file, base) = match targets {
+        Some(p) => (
+            TargetsFile::read(p)?,
+            p.parent().map(Path::to_owned).unwrap_or_default(),
+        ),
+        None => (TargetsFile::default(), PathBuf::new()),
+    };
+    let cwd = std::env::current_dir().context("the current directory")?;
+    if flags.sample_period.is_some() {
+        file.sample_period = flags.sample_period;
+    }
+    let t_mode = flags
+        .t
+        .map(|t| {
+            serde_json::from_value(serde_json::Value::String(t.to_owned()))
+                .with_context(|| format!("--t {t}: use static, dominant or poles"))
+        })
+        .transpose()?;
+    for (flag, section) in [
+        (flags.medium, &mut file.medium),
+        (flags.high, &mut file.high),
+    ] {
+        if flag.is_none() && section.is_none() {
+            continue;
+        }
+        let s = section.get_or_insert_with(RegionTargets::default);
+        if let Some(m) = flag {
+            // A flag's path is relative to the current directory, not the targets file.
+            s.model = Some(cwd.join(m).display().to_string());
+        }
+        let given = s.natural_frequency.is_some() || s.rise_time.is_some();
+        if !given {
+            s.natural_frequency = flags.natural_frequency;
+            s.damping = flags.damping;
+            s.rise_time = flags.rise_time;
+            s.overshoot_percent = flags.overshoot;
+            if s.auxiliary.is_empty() {
+                s.auxiliary = flags.auxiliary.to_vec();
+            }
+        }
+        if t_mode.is_some() {
+            s.t = t_mode;
+        }
+    }
+    let source = targets
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "command-line targets".into());
+    let (outcome, notes) = airmotor_runner::design::run(&file, &base, outputs, &source)?;
+    print!("{}", airmotor_runner::design::report_text(&outcome, &notes));
+    eprintln!(
+        "{} parameters written to {}",
+        outcome.values.len(),
+        outputs.parameters.display()
+    );
+    Ok(0)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let log = Arc::new(Log::new(cli.log));
@@ -254,6 +480,8 @@ fn main() -> ExitCode {
             input_file,
             output_file,
             start_values,
+            parameters_file,
+            parameters_prefix,
             output_variables,
             interface,
             solver,
@@ -267,6 +495,8 @@ fn main() -> ExitCode {
                     relative_tolerance: *relative_tolerance,
                     max_step: *max_step,
                 },
+                parameters_file: parameters_file.clone(),
+                parameters_prefix: parameters_prefix.clone(),
                 start_time: *start_time,
                 stop_time: *stop_time,
                 step_size: *step_size,
@@ -342,15 +572,115 @@ fn main() -> ExitCode {
             mode,
             output_file,
         } => predict(model, data, input, output, mode, output_file.as_deref()),
-        Command::Run { scenario, out } => {
+        Command::Design {
+            targets,
+            medium,
+            high,
+            sample_period,
+            natural_frequency,
+            damping,
+            rise_time,
+            overshoot,
+            auxiliary,
+            t,
+            out,
+            report,
+        } => design(
+            targets.as_deref(),
+            &DesignFlags {
+                medium: medium.as_deref(),
+                high: high.as_deref(),
+                sample_period: *sample_period,
+                natural_frequency: *natural_frequency,
+                damping: *damping,
+                rise_time: *rise_time,
+                overshoot: *overshoot,
+                auxiliary,
+                t: t.as_deref(),
+            },
+            &airmotor_runner::design::Outputs {
+                parameters: out.clone(),
+                report: report.clone(),
+            },
+        ),
+        Command::Run {
+            scenario,
+            out,
+            hardware,
+            stop_time,
+            realtime,
+            dry_run,
+        } => run(
+            scenario,
+            out.as_deref(),
+            hardware,
+            (*realtime, *dry_run),
+            *stop_time,
+            log.clone(),
+        ),
+        #[cfg(feature = "hardware")]
+        Command::Rig { command } => rig::command(command, log.clone()),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(error) => {
+            // One line: the chain of causes, outermost first (a cause an outer message
+            // already ends with is not repeated).
+            let mut text: Vec<String> = Vec::new();
+            for cause in error.chain().map(|e| e.to_string()) {
+                if !text.last().is_some_and(|outer| outer.ends_with(&cause)) {
+                    text.push(cause);
+                }
+            }
+            eprintln!("error: {}", text.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// `airmotor run`.
+fn run(
+    scenario: &Path,
+    out: Option<&Path>,
+    hardware: &[String],
+    (realtime, dry_run): (bool, bool),
+    stop_time: Option<f64>,
+    log: Arc<Log>,
+) -> Result<u8> {
+    let mut choice = HardwareChoice {
+        realtime,
+        ..HardwareChoice::default()
+    };
+    for h in hardware {
+        let (unit, device) = h
+            .split_once('=')
+            .with_context(|| format!("--hardware {h}: write UNIT=DEVICE.toml[@HOST:PORT]"))?;
+        let unit = unit.trim().to_owned();
+        let (device, address) = match device.rsplit_once('@') {
+            Some((d, a)) => (d, Some(a)),
+            None => (device, None),
+        };
+        if let Some(a) = address {
+            choice.addresses.push((unit.clone(), a.trim().to_owned()));
+        }
+        choice.swaps.push((unit, PathBuf::from(device.trim())));
+    }
+    if dry_run {
+        let text = airmotor_runner::run::dry_run(scenario, log, choice, stop_time)
+            .with_context(|| format!("checking {}", scenario.display()))?;
+        print!("{text}");
+        return Ok(0);
+    }
+    {
+        {
             let stem = scenario
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scenario".into());
             let out = out
-                .clone()
+                .map(Path::to_owned)
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            run_scenario(scenario, &out, log.clone())
+            run_scenario_with(scenario, &out, log.clone(), choice, stop_time)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;
@@ -363,6 +693,42 @@ fn main() -> ExitCode {
                     );
                     if let Some(t) = &s.outcome.terminated_by {
                         eprintln!("terminated early by {t}");
+                    }
+                    for h in &s.hardware {
+                        let d = &h.details;
+                        eprintln!(
+                            "{} ({}): {} slots, {} missed; lateness median {:.0} us, p99 {:.0} us, max {:.0} us; IO median {:.0} us; {}",
+                            h.unit,
+                            d["address"].as_str().unwrap_or("?"),
+                            d["slots"],
+                            d["misses"],
+                            d["lateness_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["p99"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["max"].as_f64().unwrap_or(f64::NAN),
+                            d["io_time_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["realtime"]["mode"].as_str().unwrap_or("?"),
+                        );
+                        let safe = &d["safe_state"];
+                        eprintln!(
+                            "{}: safe values {} ({}), read back {}",
+                            h.unit,
+                            if safe["written"] == true { "written" } else { "NOT confirmed" },
+                            safe["trigger"].as_str().unwrap_or("?"),
+                            match safe["read_back"].as_bool() {
+                                Some(true) => "equal",
+                                Some(false) => "DIFFERENT",
+                                None => "not done",
+                            }
+                        );
+                    }
+                    if let Some(i) = &s.invalid {
+                        eprintln!(
+                            "INVALID run: {} stopped it at t = {}: {}",
+                            i.unit,
+                            i.time.map_or("?".into(), |t| format!("{t}")),
+                            i.reason
+                        );
+                        return stopped_code();
                     }
                     for m in s.identify.values() {
                         eprintln!(
@@ -383,14 +749,14 @@ fn main() -> ExitCode {
                     if s.passed { 0 } else { 1 }
                 })
         }
-    };
-    match result {
-        Ok(code) => ExitCode::from(code),
-        Err(error) => {
-            // One line: the chain of causes, outermost first.
-            let text: Vec<String> = error.chain().map(|e| e.to_string()).collect();
-            eprintln!("error: {}", text.join(": "));
-            ExitCode::from(2)
-        }
     }
+}
+
+/// Exit status of a run a device stopped: 128 + the signal for a stop signal, else 1.
+fn stopped_code() -> u8 {
+    #[cfg(feature = "hardware")]
+    if let Some(signal) = airmotor_runner::hardware::stop_signal() {
+        return 128 + signal as u8;
+    }
+    1
 }

@@ -1,10 +1,10 @@
 //! `airmotor simulate` and `airmotor info`: one FMU with fmusim / FMPy semantics: defaults
 //! from the DefaultExperiment, inputs from CSV ([`crate::input`]: continuous ones
 //! interpolated linearly, discrete ones and text held, arrays as space-separated elements),
-//! start values from `NAME=VALUE` (arrays as `x=1 2 3`; FMI 3 structural parameters applied in
-//! Configuration Mode), every output recorded by default (an array as one column of
-//! space-separated elements, as FMPy writes it). Co-simulation where the FMU has it, else
-//! model exchange with the runner's solver (`--interface`, `--solver`).
+//! start values from a parameter file and `NAME=VALUE` (arrays as `x=1 2 3`; FMI 3 structural
+//! parameters applied in Configuration Mode), every output recorded by default (an array as
+//! one column of space-separated elements, as FMPy writes it). Co-simulation where the FMU has
+//! it, else model exchange with the runner's solver (`--interface`, `--solver`).
 
 use crate::import::{Fmu, ImportError, Interface, Log, StepOutcome};
 use crate::input::{InputTable, Series, row_at};
@@ -33,8 +33,12 @@ pub struct SimulateOptions {
     pub input_file: Option<PathBuf>,
     /// Result CSV.
     pub output_file: Option<PathBuf>,
-    /// `NAME=VALUE` start values.
+    /// `NAME=VALUE` start values (applied after the parameter file's).
     pub start_values: Vec<String>,
+    /// A parameter file (`airmotor design` writes them).
+    pub parameters_file: Option<PathBuf>,
+    /// Where the file's names live in the FMU (e.g. `controller.`).
+    pub parameters_prefix: Option<String>,
     /// Variables to record.
     pub output_variables: Vec<String>,
     /// Co-simulation or model exchange (default: co-simulation where the FMU has it).
@@ -58,6 +62,9 @@ pub enum SimulateError {
     /// An option is wrong (said in words).
     #[error("{0}")]
     Option(String),
+    /// The parameter file is wrong.
+    #[error(transparent)]
+    ParameterFile(#[from] crate::params_file::ParameterFileError),
     /// The result file could not be written.
     #[error("{path}: {source}", path = .path.display())]
     Io {
@@ -230,10 +237,23 @@ pub fn simulate(
             _ => assignments.push((text, name, value)),
         }
     }
+    if options.parameters_prefix.is_some() && options.parameters_file.is_none() {
+        return Err(SimulateError::Option(
+            "--parameters-prefix without --parameters-file: give the file it is for".into(),
+        ));
+    }
     let inner = FmuUnit::with_options(&fmu, fmu.model_identifier(), log, false, &unit_options)?;
     let ports = inner.ports().to_vec();
 
-    let mut values = Vec::new();
+    // The parameter file's values first, then NAME=VALUE.
+    let mut values = match &options.parameters_file {
+        Some(file) => crate::params_file::ParameterFile::read(file)?.start_values(
+            &inner,
+            &fmu.description.model_name,
+            options.parameters_prefix.as_deref(),
+        )?,
+        None => Vec::new(),
+    };
     for (text, name, value) in assignments {
         let targets = find_ports(&ports, name, "--start-value")?;
         let items = split_values(value, targets.len())

@@ -1,7 +1,7 @@
-//! The `Unit` contract the master steps: anything with typed ports that advances in time
-//! (an imported FMU here; the hardware adapter later takes a unit's place without touching
-//! the master). [`FmuUnit`] implements it for an imported FMU, co-simulation or model
-//! exchange (then the runner's solver integrates it between communication points).
+//! The `Unit` contract the master steps: anything with typed ports that advances in time.
+//! [`FmuUnit`] implements it for an imported FMU, co-simulation or model exchange (then the
+//! runner's solver integrates it between communication points); the hardware adapter
+//! (`crate::hardware::HardwareUnit`) takes a unit's place without touching the master.
 //!
 //! Ports are scalars: an FMI 3 array variable `x` with dimensions 2 x 3 becomes the element
 //! ports `x[1,1]`, `x[1,2]`, ... `x[2,3]` (1-based, row-major, as FMI 3 stores arrays), so
@@ -82,7 +82,9 @@ impl PortType {
                 // As numbers (FMPy's CSV files write 0.0 / 1.0): 0 or 1 only.
                 _ => match text.parse::<f64>() {
                     Ok(x) if x == 0.0 || x == 1.0 => Ok(Value::Number(x)),
-                    _ => Err(format!("`{text}` is not a Boolean: write true or false (or 1 or 0)")),
+                    _ => Err(format!(
+                        "`{text}` is not a Boolean: write true or false (or 1 or 0)"
+                    )),
                 },
             },
             _ => {
@@ -220,6 +222,32 @@ pub trait Unit {
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome, UnitError>;
     /// Ends the run.
     fn terminate(&mut self) -> Result<(), UnitError>;
+    /// Ports recorded even when `[record]` lists others (the hardware adapter's per-cycle
+    /// timing columns).
+    fn always_recorded(&self) -> Vec<usize> {
+        Vec::new()
+    }
+    /// What the unit adds to the summary after the run (the hardware adapter's timing, faults
+    /// and safe state); None for a plain FMU.
+    fn report(&mut self) -> Option<UnitReport> {
+        None
+    }
+}
+
+/// A unit's own account of a run, for summary.json.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct UnitReport {
+    /// The unit.
+    pub unit: String,
+    /// False when the unit stopped the run on a fault or a stop signal: its rows are then not
+    /// an experiment's result.
+    pub valid: bool,
+    /// Why it is not valid.
+    pub reason: Option<String>,
+    /// Scenario time of the stop, s.
+    pub time: Option<f64>,
+    /// Everything else the unit records (timing, requests, safe state).
+    pub details: serde_json::Value,
 }
 
 /// Where a port's value lives: its variable's value reference and element.

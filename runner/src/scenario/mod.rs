@@ -8,7 +8,7 @@ use crate::import::{Fmu, Interface, Log};
 use crate::master::{Algorithm, Connection, Drive, PortRef, TimeGrid};
 use crate::me::SolverOptions;
 use crate::solver::SolverKind;
-use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitOptions, Value, array_elements};
+use crate::unit::{Direction, FmuUnit, Unit, UnitOptions, Value};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -60,13 +60,23 @@ pub struct UnitSpec {
     /// Name used in connections and records.
     pub name: Spanned<String>,
     /// The `.fmu`, relative to the scenario file.
-    pub fmu: Spanned<String>,
+    #[serde(default)]
+    pub fmu: Option<Spanned<String>>,
     /// `cs`, `me` or `auto` (default: co-simulation where the FMU has it).
     #[serde(default)]
     pub interface: Interface,
+    /// A device file (the hardware adapter), relative to the scenario file, instead of `fmu`.
+    #[serde(default)]
+    pub hardware: Option<Spanned<String>>,
     /// Parameter values, by variable name.
     #[serde(default)]
     pub parameters: Values,
+    /// A parameter file (`airmotor design` writes them), relative to the scenario file; its
+    /// values come first, `parameters` and `start` override them.
+    pub parameters_file: Option<Spanned<String>>,
+    /// Where the file's names live in this unit (e.g. `controller.`); without it the file
+    /// must be for this unit's model.
+    pub parameters_prefix: Option<Spanned<String>>,
     /// Start values of any settable variable, by name.
     #[serde(default)]
     pub start: Values,
@@ -188,8 +198,14 @@ pub struct Scenario {
     pub file: PathBuf,
     /// What the file says.
     pub spec: ScenarioFile,
-    /// Loaded FMUs, one per unit (kept alive with their instances).
-    pub fmus: Vec<Fmu>,
+    /// Loaded FMUs, one per unit (kept alive with their instances); None for a device.
+    pub fmus: Vec<Option<Fmu>>,
+    /// Per unit, the device file when the unit is hardware.
+    pub devices: Vec<Option<PathBuf>>,
+    /// Per hardware unit: its index and what a dry run says of it.
+    pub hardware: Vec<(usize, String)>,
+    /// Parameters and start values of FMU units swapped for devices, not applied (`unit.variable`).
+    pub ignored: Vec<String>,
     /// The units, in declaration order.
     pub units: Vec<Box<dyn Unit>>,
     /// Start values per unit.
@@ -206,48 +222,26 @@ pub struct Scenario {
     pub log: Arc<Log>,
 }
 
-/// Line and column (1-based) of byte offset `at` in `text`.
-fn line_column(text: &str, at: usize) -> (usize, usize) {
-    let before = &text[..at.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rsplit('\n')
-        .next()
-        .map(|l| l.chars().count())
-        .unwrap_or(0)
-        + 1;
-    (line, column)
-}
+pub use crate::suggest::closest;
+use crate::suggest::line_column;
 
-/// Edit distance, for "did you mean".
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// The closest of `candidates` to `name`, if it is close enough to be a likely typo.
-pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    candidates
-        .map(|c| (distance(name, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 3).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
+/// Devices that take the place of units (`--hardware UNIT=DEVICE.toml[@HOST:PORT]`) and how
+/// they run.
+#[derive(Debug, Clone, Default)]
+pub struct HardwareChoice {
+    /// Unit name and device file (relative to the working directory).
+    pub swaps: Vec<(String, PathBuf)>,
+    /// Per unit, `host:port` instead of the device file's (the same register map elsewhere).
+    pub addresses: Vec<(String, String)>,
+    /// SCHED_FIFO and locked memory for the link threads.
+    pub realtime: bool,
 }
 
 /// Reads and checks a scenario, then imports and instantiates its units.
 pub struct Loader<'a> {
     file: &'a Path,
     text: String,
+    hardware: HardwareChoice,
 }
 
 impl<'a> Loader<'a> {
@@ -269,12 +263,74 @@ impl<'a> Loader<'a> {
             column: 1,
             message: format!("cannot read: {e}"),
         })?;
-        let loader = Loader { file, text };
+        let loader = Loader {
+            file,
+            text,
+            hardware: HardwareChoice::default(),
+        };
         let spec: ScenarioFile = toml::from_str(&loader.text).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             loader.error(span, e.message().to_owned())
         })?;
         Ok((loader, spec))
+    }
+
+    /// Swaps units for devices and sets how devices run.
+    pub fn with_hardware(mut self, hardware: HardwareChoice) -> Self {
+        self.hardware = hardware;
+        self
+    }
+
+    /// The hardware unit `name` for `device` (`at`: where to point an error).
+    #[cfg(feature = "hardware")]
+    fn device_unit(
+        &self,
+        name: &str,
+        device: &Path,
+        at: std::ops::Range<usize>,
+        grid: &TimeGrid,
+    ) -> Result<(Box<dyn Unit>, String), ScenarioError> {
+        let address = self
+            .hardware
+            .addresses
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, a)| a.as_str());
+        let unit = crate::hardware::HardwareUnit::new(
+            name,
+            device,
+            address,
+            grid.step,
+            self.hardware.realtime,
+        )
+        .map_err(|e| self.error(at.clone(), format!("unit `{name}`: {e}")))?;
+        for p in &unit.ports()[..unit.ports().len() - crate::hardware::TIMING_PORTS.len()] {
+            if crate::hardware::TIMING_PORTS
+                .iter()
+                .any(|(n, _, _)| *n == p.name)
+            {
+                return Err(self.error(
+                    at,
+                    format!("unit `{name}`: signal `{}` is a name the adapter uses for its timing columns; rename it", p.name),
+                ));
+            }
+        }
+        let text = crate::hardware::describe(name, unit.device(), grid.step);
+        Ok((Box::new(unit), text))
+    }
+
+    #[cfg(not(feature = "hardware"))]
+    fn device_unit(
+        &self,
+        name: &str,
+        _device: &Path,
+        at: std::ops::Range<usize>,
+        _grid: &TimeGrid,
+    ) -> Result<(Box<dyn Unit>, String), ScenarioError> {
+        Err(self.error(
+            at,
+            format!("unit `{name}` is hardware, but this airmotor was built without the `hardware` feature"),
+        ))
     }
 
     /// Resolves `unit.variable` against the units, with a suggestion when it is unknown.
@@ -324,78 +380,41 @@ impl<'a> Loader<'a> {
         value: &toml::Value,
         span: std::ops::Range<usize>,
     ) -> Result<Vec<(usize, Value)>, ScenarioError> {
-        let ports = unit.ports();
-        let targets: Vec<usize> = match ports.iter().position(|p| p.name == name) {
-            Some(i) => vec![i],
-            None => array_elements(ports, name),
+        crate::params_file::start_value(unit, name, value).map_err(|m| self.error(span, m))
+    }
+
+    /// The start values of a unit's `parameters_file`.
+    fn file_values(
+        &self,
+        base: &Path,
+        unit: &dyn Unit,
+        model_name: &str,
+        spec: &UnitSpec,
+    ) -> Result<Vec<(usize, Value)>, ScenarioError> {
+        let Some(file) = &spec.parameters_file else {
+            return Ok(Vec::new());
         };
-        if targets.is_empty() {
-            let hint = closest(name, ports.iter().map(|p| p.name.as_str()))
-                .map(|c| format!(" (did you mean `{c}`?)"))
-                .unwrap_or_default();
-            return Err(self.error(
-                span,
-                format!("unit `{}` has no variable `{name}`{hint}", unit.name()),
-            ));
-        }
-        let port = &ports[targets[0]];
-        if !matches!(port.direction, Direction::Parameter | Direction::Input) {
-            return Err(self.error(
-                span,
-                format!(
-                    "`{}.{name}` is an {:?}, not a parameter or input: it cannot be given a value",
-                    unit.name(),
-                    port.direction
-                )
-                .to_lowercase(),
-            ));
-        }
-        let items: Vec<&toml::Value> = match (targets.len(), value) {
-            (1, v) => vec![v],
-            (n, toml::Value::Array(a)) if a.len() == n => a.iter().collect(),
-            (n, v) => {
-                return Err(self.error(
-                    span,
-                    format!(
-                        "`{}.{name}` is an array of {n} elements: give them as a list, not {v}",
-                        unit.name()
-                    ),
-                ));
-            }
+        let (line, _) = line_column(&self.text, file.span().start);
+        let context = |e: crate::params_file::ParameterFileError| ScenarioError {
+            file: e.file,
+            line: e.line,
+            column: e.column,
+            message: format!(
+                "{} (parameters_file of unit `{}`, {}:{line})",
+                e.message,
+                unit.name(),
+                self.file.display()
+            ),
         };
-        let mut out = Vec::new();
-        for (&p, item) in targets.iter().zip(items) {
-            let ty = ports[p].ty;
-            let converted = match (ty, item) {
-                (PortType::String | PortType::Binary, toml::Value::String(s)) => {
-                    ty.parse(s).map_err(|e| self.error(span.clone(), e))?
-                }
-                (PortType::Boolean, toml::Value::Boolean(b)) => {
-                    Value::Number(if *b { 1.0 } else { 0.0 })
-                }
-                (PortType::Float32 | PortType::Float64, toml::Value::Float(x)) => Value::Number(
-                    ty.check_number(*x)
-                        .map_err(|e| self.error(span.clone(), e))?,
-                ),
-                (t, toml::Value::Integer(i)) if t.is_numeric() && t != PortType::Boolean => {
-                    Value::Number(ty.check_number(*i as f64).map_err(|e| {
-                        self.error(span.clone(), format!("`{}.{name}`: {e}", unit.name()))
-                    })?)
-                }
-                (ty, v) => {
-                    return Err(self.error(
-                        span,
-                        format!(
-                            "`{}.{name}` is {ty:?}; {} is not a {ty:?} value",
-                            unit.name(),
-                            v
-                        ),
-                    ));
-                }
-            };
-            out.push((p, converted));
-        }
-        Ok(out)
+        let parsed =
+            crate::params_file::ParameterFile::read(&base.join(file.get_ref())).map_err(context)?;
+        let prefix = spec
+            .parameters_prefix
+            .as_ref()
+            .map(|p| p.get_ref().as_str());
+        parsed
+            .start_values(unit, model_name, prefix)
+            .map_err(context)
     }
 
     /// Imports the units and resolves everything; errors come before anything runs.
@@ -425,7 +444,21 @@ impl<'a> Loader<'a> {
         if spec.units.is_empty() {
             return Err(self.error(0..0, "the scenario has no [[unit]]"));
         }
+        for (name, _) in &self.hardware.swaps {
+            if !spec.units.iter().any(|u| u.name.get_ref() == name) {
+                let hint = closest(name, spec.units.iter().map(|u| u.name.get_ref().as_str()))
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
+                return Err(self.error(
+                    0..0,
+                    format!("--hardware {name}=...: the scenario has no unit `{name}`{hint}"),
+                ));
+            }
+        }
         let mut fmus = Vec::new();
+        let mut devices = Vec::new();
+        let mut hardware = Vec::new();
+        let mut ignored = Vec::new();
         let mut units: Vec<Box<dyn Unit>> = Vec::new();
         for (i, u) in spec.units.iter().enumerate() {
             if spec.units[..i]
@@ -437,11 +470,59 @@ impl<'a> Loader<'a> {
                     format!("name = \"{}\": two units have this name", u.name.get_ref()),
                 ));
             }
-            let path = base.join(u.fmu.get_ref());
+            let swap = self
+                .hardware
+                .swaps
+                .iter()
+                .find(|(n, _)| n == u.name.get_ref())
+                .map(|(_, d)| d.clone());
+            let device = match (&swap, &u.hardware, &u.fmu) {
+                (Some(d), _, _) => Some(d.clone()),
+                (None, Some(h), None) => Some(base.join(h.get_ref())),
+                (None, Some(h), Some(_)) => {
+                    return Err(self.error(
+                        h.span(),
+                        format!(
+                            "unit `{}`: give `fmu` or `hardware`, not both",
+                            u.name.get_ref()
+                        ),
+                    ));
+                }
+                (None, None, None) => {
+                    return Err(self.error(
+                        u.name.span(),
+                        format!(
+                            "unit `{}`: give `fmu = \"PATH.fmu\"` or `hardware = \"DEVICE.toml\"`",
+                            u.name.get_ref()
+                        ),
+                    ));
+                }
+                (None, None, Some(_)) => None,
+            };
+            if let Some(device) = device {
+                let at = u.hardware.as_ref().map_or(u.name.span(), Spanned::span);
+                let (unit, text) = self.device_unit(u.name.get_ref(), &device, at, &grid)?;
+                if swap.is_some() {
+                    for table in [&u.parameters, &u.start] {
+                        ignored.extend(
+                            table
+                                .keys()
+                                .map(|k| format!("{}.{}", u.name.get_ref(), k.get_ref())),
+                        );
+                    }
+                }
+                hardware.push((units.len(), text));
+                units.push(unit);
+                fmus.push(None);
+                devices.push(Some(device));
+                continue;
+            }
+            let fmu_path = u.fmu.as_ref().expect("an FMU unit");
+            let path = base.join(fmu_path.get_ref());
             let fmu = Fmu::open_with(&path, u.interface).map_err(|err| {
                 self.error(
-                    u.fmu.span(),
-                    format!("fmu = \"{}\": {err}", u.fmu.get_ref()),
+                    fmu_path.span(),
+                    format!("fmu = \"{}\": {err}", fmu_path.get_ref()),
                 )
             })?;
             // Structural parameters size the arrays: they are set when the unit is created.
@@ -484,18 +565,62 @@ impl<'a> Loader<'a> {
                         self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
                     })?;
             units.push(Box::new(unit));
-            fmus.push(fmu);
+            fmus.push(Some(fmu));
+            devices.push(None);
         }
         let mut start_values = Vec::new();
         for (u, unit_spec) in spec.units.iter().enumerate() {
-            let mut values = Vec::new();
+            let swapped = self
+                .hardware
+                .swaps
+                .iter()
+                .any(|(n, _)| n == unit_spec.name.get_ref());
+            if let (Some(prefix), None) = (&unit_spec.parameters_prefix, &unit_spec.parameters_file)
+            {
+                return Err(self.error(
+                    prefix.span(),
+                    "parameters_prefix without parameters_file: give the file the prefix is for",
+                ));
+            }
+            let mut values = match &fmus[u] {
+                Some(fmu) if !swapped => self.file_values(
+                    &base,
+                    units[u].as_ref(),
+                    &fmu.description.model_name,
+                    unit_spec,
+                )?,
+                // A device takes no parameters: a swapped unit's are listed as not applied.
+                _ => {
+                    if let (Some(file), false) = (&unit_spec.parameters_file, swapped) {
+                        return Err(self.error(
+                            file.span(),
+                            format!(
+                                "unit `{}` is hardware: a device takes no parameters_file",
+                                unit_spec.name.get_ref()
+                            ),
+                        ));
+                    }
+                    if let (Some(file), true) = (&unit_spec.parameters_file, swapped) {
+                        ignored.push(format!(
+                            "{} (parameters_file {})",
+                            unit_spec.name.get_ref(),
+                            file.get_ref()
+                        ));
+                    }
+                    Vec::new()
+                }
+            };
             for table in [&unit_spec.parameters, &unit_spec.start] {
+                if swapped {
+                    break;
+                }
                 for (name, value) in table {
-                    if fmus[u]
-                        .description
-                        .variable(name.get_ref())
-                        .is_some_and(|v| v.structural_parameter)
-                    {
+                    let structural = fmus[u].as_ref().is_some_and(|fmu| {
+                        fmu.description
+                            .variable(name.get_ref())
+                            .is_some_and(|v| v.structural_parameter)
+                    });
+                    if structural {
                         continue; // set when the unit was created
                     }
                     values.extend(self.start_value(
@@ -611,6 +736,15 @@ impl<'a> Loader<'a> {
                 record.push((v.get_ref().clone(), self.port(&units, v, "variables")?));
             }
         }
+        // The hardware adapter's timing columns are recorded whatever [record] lists.
+        for (u, unit) in units.iter().enumerate() {
+            for p in unit.always_recorded() {
+                let port = PortRef { unit: u, port: p };
+                if !record.iter().any(|(_, r)| *r == port) {
+                    record.push((format!("{}.{}", unit.name(), unit.ports()[p].name), port));
+                }
+            }
+        }
         for identify in &spec.identify {
             for column in [&identify.input, &identify.output] {
                 if !record.iter().any(|(name, _)| name == column.get_ref()) {
@@ -640,6 +774,9 @@ impl<'a> Loader<'a> {
             file: self.file.to_owned(),
             spec,
             fmus,
+            devices,
+            hardware,
+            ignored,
             units,
             start_values,
             connections,
