@@ -170,5 +170,7 @@ mod dependencies {
         check::<AirMotor>();
         check::<SpeedController>();
         check::<AirMotorServo>();
+        check::<LinearSystem>();
+        check::<PiController>();
     }
 }

@@ -72,6 +72,8 @@ fn build_spec() -> ModelSpec {
         experiment,
         log_categories(),
     )
+    // At rest the command is 0 clamped to [output_min, output_max].
+    .depends_at_start("u", &["output_min", "output_max"])
 }
 
 impl Model for PiController {

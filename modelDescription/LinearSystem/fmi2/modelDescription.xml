@@ -110,7 +110,7 @@
       <Unknown index="3" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3"/>
+      <Unknown index="3" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -41,6 +41,6 @@
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
-    <InitialUnknown valueReference="2"/>
+    <InitialUnknown valueReference="2" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

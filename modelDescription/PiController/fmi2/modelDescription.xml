@@ -83,9 +83,9 @@
       <Unknown index="7" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
+      <Unknown index="5" dependencies="11 12"/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -38,8 +38,8 @@
     <Output valueReference="4" dependencies=""/>
     <Output valueReference="5" dependencies=""/>
     <Output valueReference="6" dependencies=""/>
-    <InitialUnknown valueReference="4"/>
-    <InitialUnknown valueReference="5"/>
-    <InitialUnknown valueReference="6"/>
+    <InitialUnknown valueReference="4" dependencies="10 11"/>
+    <InitialUnknown valueReference="5" dependencies=""/>
+    <InitialUnknown valueReference="6" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>
