@@ -342,7 +342,8 @@ impl Instance {
         }
     }
 
-    /// Runs one call and checks its status.
+    /// Runs one call and checks its status; FMI 2 memory callbacks made during it are the
+    /// instance's.
     fn call(
         &self,
         function: &'static str,
@@ -353,6 +354,20 @@ impl Instance {
             let _scope = memory::Scope::enter(self.memory);
             f()
         };
+        self.check(function, code, before)
+    }
+
+    /// [`Instance::call`] for the numeric getters and setters, the per-step hot path, without
+    /// the memory scope: an FMU that allocates in them is still served and checked (the table
+    /// holds every allocation), only its leak report at freeInstance misses those blocks.
+    #[inline]
+    fn call_values(
+        &self,
+        function: &'static str,
+        f: impl FnOnce() -> c_int,
+    ) -> Result<Status, ImportError> {
+        let before = self.sink.log.len();
+        let code = f();
         self.check(function, code, before)
     }
 
@@ -426,11 +441,11 @@ impl Instance {
         let h = self.handle;
         match &self.api {
             // SAFETY: arrays of nvr elements.
-            Api::Fmi2(f) => self.call("fmi2SetReal", || unsafe {
+            Api::Fmi2(f) => self.call_values("fmi2SetReal", || unsafe {
                 (f.set_real)(h, vrs.as_ptr(), vrs.len(), values.as_ptr())
             }),
             // SAFETY: arrays of nvr elements.
-            Api::Fmi3(f) => self.call("fmi3SetFloat64", || unsafe {
+            Api::Fmi3(f) => self.call_values("fmi3SetFloat64", || unsafe {
                 (f.set_float64)(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         }
@@ -442,11 +457,11 @@ impl Instance {
         let h = self.handle;
         match &self.api {
             // SAFETY: arrays of nvr elements.
-            Api::Fmi2(f) => self.call("fmi2GetReal", || unsafe {
+            Api::Fmi2(f) => self.call_values("fmi2GetReal", || unsafe {
                 (f.get_real)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }),
             // SAFETY: arrays of nvr elements.
-            Api::Fmi3(f) => self.call("fmi3GetFloat64", || unsafe {
+            Api::Fmi3(f) => self.call_values("fmi3GetFloat64", || unsafe {
                 (f.get_float64)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
             }),
         }
@@ -458,11 +473,11 @@ impl Instance {
         let h = self.handle;
         match &self.api {
             // SAFETY: arrays of nvr elements.
-            Api::Fmi2(f) => self.call("fmi2SetInteger", || unsafe {
+            Api::Fmi2(f) => self.call_values("fmi2SetInteger", || unsafe {
                 (f.set_integer)(h, vrs.as_ptr(), vrs.len(), values.as_ptr())
             }),
             // SAFETY: arrays of nvr elements.
-            Api::Fmi3(f) => self.call("fmi3SetInt32", || unsafe {
+            Api::Fmi3(f) => self.call_values("fmi3SetInt32", || unsafe {
                 (f.set_int32)(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         }
@@ -474,11 +489,11 @@ impl Instance {
         let h = self.handle;
         match &self.api {
             // SAFETY: arrays of nvr elements.
-            Api::Fmi2(f) => self.call("fmi2GetInteger", || unsafe {
+            Api::Fmi2(f) => self.call_values("fmi2GetInteger", || unsafe {
                 (f.get_integer)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }),
             // SAFETY: arrays of nvr elements.
-            Api::Fmi3(f) => self.call("fmi3GetInt32", || unsafe {
+            Api::Fmi3(f) => self.call_values("fmi3GetInt32", || unsafe {
                 (f.get_int32)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
             }),
         }
@@ -492,12 +507,12 @@ impl Instance {
             Api::Fmi2(f) => {
                 let ints: Vec<c_int> = values.iter().map(|&b| c_int::from(b)).collect();
                 // SAFETY: arrays of nvr elements.
-                self.call("fmi2SetBoolean", || unsafe {
+                self.call_values("fmi2SetBoolean", || unsafe {
                     (f.set_boolean)(h, vrs.as_ptr(), vrs.len(), ints.as_ptr())
                 })
             }
             // SAFETY: arrays of nvr elements.
-            Api::Fmi3(f) => self.call("fmi3SetBoolean", || unsafe {
+            Api::Fmi3(f) => self.call_values("fmi3SetBoolean", || unsafe {
                 (f.set_boolean)(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
             }),
         }
@@ -511,7 +526,7 @@ impl Instance {
             Api::Fmi2(f) => {
                 let mut ints = vec![0 as c_int; vrs.len()];
                 // SAFETY: arrays of nvr elements.
-                self.call("fmi2GetBoolean", || unsafe {
+                self.call_values("fmi2GetBoolean", || unsafe {
                     (f.get_boolean)(h, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr())
                 })?;
                 for (o, i) in out.iter_mut().zip(ints) {
@@ -521,7 +536,7 @@ impl Instance {
             }
             // SAFETY: arrays of nvr elements.
             Api::Fmi3(f) => self
-                .call("fmi3GetBoolean", || unsafe {
+                .call_values("fmi3GetBoolean", || unsafe {
                     (f.get_boolean)(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
                 })
                 .map(|_| ()),
@@ -626,7 +641,7 @@ impl Instance {
         };
         let get = T::getter(&f);
         // SAFETY: arrays of nvr value references and out.len() values.
-        self.call(T::GET, || unsafe {
+        self.call_values(T::GET, || unsafe {
             get(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
         })
         .map(|_| ())
@@ -640,7 +655,7 @@ impl Instance {
         };
         let set = T::setter(&f);
         // SAFETY: arrays of nvr value references and values.len() values.
-        self.call(T::SET, || unsafe {
+        self.call_values(T::SET, || unsafe {
             set(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
         })
         .map(|_| ())

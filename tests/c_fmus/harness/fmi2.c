@@ -178,6 +178,9 @@ fmi2Status fmi2Reset(fmi2Component component) {
 fmi2Status fmi2GetReal(fmi2Component component, const fmi2ValueReference vr[], size_t nvr,
                        fmi2Real value[]) {
     INSTANCE("fmi2GetReal");
+    if (quick_get_f64(inst, vr, nvr, value)) {
+        return fmi2OK;
+    }
     return (fmi2Status)get_values(inst, F, T_FLOAT64, vr, nvr, value, 0, false, false);
 }
 
@@ -202,6 +205,9 @@ fmi2Status fmi2GetString(fmi2Component component, const fmi2ValueReference vr[],
 fmi2Status fmi2SetReal(fmi2Component component, const fmi2ValueReference vr[], size_t nvr,
                        const fmi2Real value[]) {
     INSTANCE("fmi2SetReal");
+    if (quick_set_f64(inst, vr, nvr, value)) {
+        return fmi2OK;
+    }
     return (fmi2Status)set_values(inst, F, T_FLOAT64, vr, nvr, value, 0, false, false);
 }
 

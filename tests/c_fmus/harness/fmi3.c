@@ -195,7 +195,25 @@ fmi3Status fmi3Reset(fmi3Instance instance) {
                                       (const void *)values, nValues, true, BOOLS);            \
     }
 ACCESSORS(Float32, T_FLOAT32, false)
-ACCESSORS(Float64, T_FLOAT64, false)
+/* Float64 with the hot paths first. */
+fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
+    INSTANCE("fmi3GetFloat64");
+    if (nValues == 1 && quick_get_f64(inst, valueReferences, nValueReferences, values)) {
+        return fmi3OK;
+    }
+    return (fmi3Status)get_values(inst, F, T_FLOAT64, valueReferences, nValueReferences, values,
+                                  nValues, true, false);
+}
+fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                          size_t nValueReferences, const fmi3Float64 values[], size_t nValues) {
+    INSTANCE("fmi3SetFloat64");
+    if (nValues == 1 && quick_set_f64(inst, valueReferences, nValueReferences, values)) {
+        return fmi3OK;
+    }
+    return (fmi3Status)set_values(inst, F, T_FLOAT64, valueReferences, nValueReferences, values,
+                                  nValues, true, false);
+}
 ACCESSORS(Int8, T_INT8, false)
 ACCESSORS(UInt8, T_UINT8, false)
 ACCESSORS(Int16, T_INT16, false)

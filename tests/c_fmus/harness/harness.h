@@ -5,6 +5,8 @@
 
 #include "model.h"
 
+#include <math.h>
+
 /* The states of FMI 2.0 and FMI 3.0 as bits, so that each call checks a mask of allowed ones. */
 enum {
     S_INSTANTIATED = 1 << 0,
@@ -85,6 +87,49 @@ Status get_binaries(Instance *inst, const char *function, const ValueReference v
                     size_t sizes[], const uint8_t *values[], size_t n_values);
 Status set_binaries(Instance *inst, const char *function, const ValueReference vr[], size_t nvr,
                     const size_t sizes[], const uint8_t *const values[], size_t n_values);
+
+/* The hot paths, inlined into the glue: one Float64 scalar (in table order) read, or one
+ * Float64 input set while it may be, with nothing to check. True when done; otherwise the
+ * glue takes get_values / set_values, which check and report everything. */
+static inline const Variable *quick_variable(const ValueReference vr[], size_t nvr) {
+    if (nvr != 1 || !vr || vr[0] >= MODEL.n_variables) {
+        return NULL;
+    }
+    const Variable *v = &MODEL.variables[vr[0]];
+    if (v->vr != vr[0] || v->type != T_FLOAT64 || v->size_vr[0] != NO_VR ||
+        v->size_vr[1] != NO_VR || v->size[0] * v->size[1] != 1 || v->causality == C_INDEPENDENT) {
+        return NULL;
+    }
+    return v;
+}
+
+static inline bool quick_get_f64(Instance *inst, const ValueReference vr[], size_t nvr,
+                                 double *value) {
+    const Variable *v = quick_variable(vr, nvr);
+    if (!v || !value || !(inst->state & S_GETTABLE)) {
+        return false;
+    }
+    if (inst->dirty) {
+        inst->dirty = false;
+        if (MODEL.calculate) {
+            MODEL.calculate(inst);
+        }
+    }
+    *value = *(const double *)((const char *)inst->data + v->offset);
+    return true;
+}
+
+static inline bool quick_set_f64(Instance *inst, const ValueReference vr[], size_t nvr,
+                                 const double *value) {
+    const Variable *v = quick_variable(vr, nvr);
+    if (!v || !value || MODEL.check || v->causality != C_INPUT ||
+        !(inst->state & (S_INSTANTIATED | S_INIT | S_STEP | S_EVENT)) || !isfinite(*value)) {
+        return false;
+    }
+    *(double *)((char *)inst->data + v->offset) = *value;
+    inst->dirty = true;
+    return true;
+}
 
 /* One communication step by the harness's loop. */
 Status cs_step(Instance *inst, const char *function, double t, double h, bool *terminate,
