@@ -639,7 +639,7 @@ impl Instance {
         let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
         };
-        let get = T::getter(&f);
+        let get = T::getter(f);
         // SAFETY: arrays of nvr value references and out.len() values.
         self.call_values(T::GET, || unsafe {
             get(h, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
@@ -653,7 +653,7 @@ impl Instance {
         let Api::Fmi3(f) = &self.api else {
             return Err(ImportError::Usage(format!("{} is an FMI 3 type", T::NAME)));
         };
-        let set = T::setter(&f);
+        let set = T::setter(f);
         // SAFETY: arrays of nvr value references and values.len() values.
         self.call_values(T::SET, || unsafe {
             set(h, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
