@@ -64,7 +64,7 @@ def main() -> None:
             write_csv(out, r)
 
         def euler():
-            r = fmpy.simulate_fmu(path, fmi_type="ModelExchange", solver="Euler", output_interval=1e-3, record_events=False)
+            r = fmpy.simulate_fmu(path, fmi_type="ModelExchange", solver="Euler", step_size=1e-3, output_interval=1e-3, record_events=False)
             write_csv(out, r)
 
         results[f"{group}/cvode"] = median_time(cvode, args.runs)

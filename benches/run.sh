@@ -52,6 +52,11 @@ done
 .venv/bin/python benches/peers_narx.py --json "$TARGET/bench/peers_narx.json"
 .venv/bin/python benches/report_narx.py --peers "$TARGET/bench/peers_narx.json" \
     --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$NARX_LOAD"
+# Model exchange: the runner's solvers on BouncingBall and VanDerPol, FMPy's CVode and Euler.
+cargo bench -p airmotor-runner --bench me -- --warm-up-time 1 --measurement-time 3 | tee "$TARGET/bench/me.log"
+.venv/bin/python benches/peers_me.py --json "$TARGET/bench/peers_me.json"
+.venv/bin/python benches/report_me.py --log "$TARGET/bench/me.log" --peers "$TARGET/bench/peers_me.json" \
+    --criterion "$TARGET/criterion" --since "$SINCE"
 DESIGN_LOAD=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || true)
 cargo bench -p airmotor-design --bench design -- --warm-up-time 1 --measurement-time 3
 .venv/bin/python benches/peers_design.py --json "$TARGET/bench/peers_design.json"
