@@ -1,4 +1,4 @@
-"""numpy peers of runner/benches/identify.rs: the same problems, timed in the same session.
+"""numpy peers of sysid/benches/identify.rs: the same problems, timed in the same session.
 
 - ``lstsq/N``: ``numpy.linalg.lstsq`` (LAPACK gelsd, SVD-based) on the ARX(2, 3, 1) regression
   (p = 5) of N = 1e3, 1e4, 1e5, 1e6 samples of the same kind of data as the Rust benchmark (a

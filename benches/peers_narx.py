@@ -1,4 +1,4 @@
-"""Python peers of the NARX benchmarks (runner/benches/narx_ols.rs, narx_anfis.rs,
+"""Python peers of the NARX benchmarks (sysid/benches/narx_ols.rs, narx_anfis.rs,
 narx_grnn_mlp.rs): the same problems on the same data, timed in the same session.
 
 Data of the two FROLS figures (``narx_ols.rs``'s, bit for bit: its splitmix64 stream, seed 1,

@@ -1,5 +1,5 @@
 """numpy timing of the five Billings-Voon correlation tests at N = 100 000, L = 20: the peer of
-``runner/benches/validate.rs`` (``validate_correlation_1e5/five_tests_L20``).
+``sysid/benches/validate.rs`` (``validate_correlation_1e5/five_tests_L20``).
 
 Two numpy versions of the same estimator (means removed over the whole record, one global
 normalisation per test):

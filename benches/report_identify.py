@@ -1,5 +1,5 @@
 """Writes the ``## Identification and validation`` section of BENCHMARKS.md from one benchmark
-session: criterion's medians for runner/benches/identify.rs and runner/benches/validate.rs
+session: criterion's medians for sysid/benches/identify.rs and sysid/benches/validate.rs
 (target/criterion/**/new/estimates.json) next to the JSON of benches/peers_identify.py (numpy
 ``lstsq``, numpy and plain-Python RLS loops) and benches/peers_validate.py (the five correlation
 tests in numpy), with the machine they ran on. Run by benches/run.sh after benches/report.py;
@@ -130,8 +130,8 @@ def section(criterion: Path, since: float, ident: dict, valid: dict, criterion_l
         "",
         HEADING,
         "",
-        "The linear identification and validation kernels of `runner/src/identify/` and",
-        "`runner/src/validate/` through the library API (criterion, `runner/benches/identify.rs` and",
+        "The linear identification and validation kernels of `sysid/src/estimate/` and",
+        "`sysid/src/validate/` through the library API (criterion, `sysid/benches/identify.rs` and",
         "`validate.rs`, `--warm-up-time 1 --measurement-time 3`, median of the samples) next to numpy",
         "and plain-Python peers doing the same work (`benches/peers_identify.py`,",
         "`benches/peers_validate.py`: median of repeated runs after one warm-up run), in the same",
@@ -272,7 +272,7 @@ def section(criterion: Path, since: float, ident: dict, valid: dict, criterion_l
         f"Goal at most {GOAL_CORRELATION_S * 1e3:g} ms: {goal(five <= GOAL_CORRELATION_S)} ({fmt_time(five)}) {path[0]}",
         path[1],
         "",
-        "Reproduce the section alone: `cargo bench -p airmotor-runner --bench identify` (and",
+        "Reproduce the section alone: `cargo bench -p airmotor-sysid --bench identify` (and",
         "`--bench validate`) `-- --warm-up-time 1 --measurement-time 3`, then",
         "`.venv/bin/python benches/peers_identify.py --json target/bench/peers_identify.json`,",
         "`.venv/bin/python benches/peers_validate.py --json target/bench/peers_validate.json` and",

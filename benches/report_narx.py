@@ -1,5 +1,5 @@
 """Writes the ``## Nonlinear identification`` section of BENCHMARKS.md from one benchmark
-session: criterion's medians for runner/benches/narx_ols.rs, narx_anfis.rs and narx_grnn_mlp.rs
+session: criterion's medians for sysid/benches/narx_ols.rs, narx_anfis.rs and narx_grnn_mlp.rs
 (target/criterion/**/new/estimates.json) next to the JSON of benches/peers_narx.py (SysIdentPy
 FROLS, anfis-toolbox, numpy GRNN, scikit-learn MLPRegressor), with the machine they ran on.
 Run by benches/run.sh after benches/report.py; refuses results older than --since (the
@@ -83,8 +83,8 @@ def section(criterion: Path, since: float, peers: dict, criterion_load: list[flo
         "",
         HEADING,
         "",
-        "The NARX trainers of `runner/src/identify/narx/` through the library API (criterion,",
-        "`runner/benches/narx_ols.rs`, `narx_anfis.rs`, `narx_grnn_mlp.rs`, `--warm-up-time 1",
+        "The NARX trainers of `sysid/src/estimate/narx/` through the library API (criterion,",
+        "`sysid/benches/narx_ols.rs`, `narx_anfis.rs`, `narx_grnn_mlp.rs`, `--warm-up-time 1",
         "--measurement-time 3`, median of the samples) next to Python peers doing the same job on",
         "the same data, rebuilt bit for bit from the benchmarks' splitmix64 streams",
         "(`benches/peers_narx.py`: median of repeated runs after one warm-up run), in the same",
@@ -208,7 +208,7 @@ def section(criterion: Path, since: float, peers: dict, criterion_load: list[flo
         f"Peers' training MSE after fitting: Adam {sk_adam['train_mse']:.2e}, L-BFGS {sk_lbfgs['train_mse']:.2e}.",
         "No goal set for GRNN or MLP.",
         "",
-        "Reproduce the section alone: `cargo bench -p airmotor-runner --bench narx_ols` (and",
+        "Reproduce the section alone: `cargo bench -p airmotor-sysid --bench narx_ols` (and",
         "`narx_anfis`, `narx_grnn_mlp`) `-- --warm-up-time 1 --measurement-time 3`, then",
         "`.venv/bin/python benches/peers_narx.py --json target/bench/peers_narx.json` and",
         "`.venv/bin/python benches/report_narx.py --peers target/bench/peers_narx.json --criterion",

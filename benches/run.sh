@@ -4,9 +4,9 @@
 # shared), FMPy runs the same experiments (benches/fmpy_prbs.py, benches/fmpy_runner.py), the
 # command-line start-up of airmotor and fmpy is timed (benches/startup.py, with hyperfine if it
 # is installed), and benches/report.py writes the figures with the machine. Then the linear
-# identification and validation part: criterion runs runner/benches/identify.rs and validate.rs,
+# identification and validation part: criterion runs sysid/benches/identify.rs and validate.rs,
 # benches/peers_identify.py and peers_validate.py time numpy on the same jobs, and
-# benches/report_identify.py appends its section. Then the nonlinear identification part: criterion runs runner/benches/narx_ols.rs, narx_anfis.rs and
+# benches/report_identify.py appends its section. Then the nonlinear identification part: criterion runs sysid/benches/narx_ols.rs, narx_anfis.rs and
 # narx_grnn_mlp.rs, benches/peers_narx.py times the Python peers (SysIdentPy, anfis-toolbox,
 # numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section last.
 # Needs .venv (created by scripts/test.sh).
@@ -34,7 +34,7 @@ AIRMOTOR_BIN="$TARGET/release/airmotor" .venv/bin/python benches/startup.py --js
     --criterion "$TARGET/criterion" --since "$SINCE"
 IDENTIFY_LOAD=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || true)
 for bench in identify validate; do
-    cargo bench -p airmotor-runner --bench "$bench" -- --warm-up-time 1 --measurement-time 3
+    cargo bench -p airmotor-sysid --bench "$bench" -- --warm-up-time 1 --measurement-time 3
 done
 .venv/bin/python benches/peers_identify.py --json "$TARGET/bench/peers_identify.json"
 .venv/bin/python benches/peers_validate.py --json "$TARGET/bench/peers_validate.json"
@@ -43,7 +43,7 @@ done
     --since "$SINCE" --criterion-load "$IDENTIFY_LOAD"
 NARX_LOAD=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || true)
 for bench in narx_ols narx_anfis narx_grnn_mlp; do
-    cargo bench -p airmotor-runner --bench "$bench" -- --warm-up-time 1 --measurement-time 3
+    cargo bench -p airmotor-sysid --bench "$bench" -- --warm-up-time 1 --measurement-time 3
 done
 .venv/bin/python benches/peers_narx.py --json "$TARGET/bench/peers_narx.json"
 .venv/bin/python benches/report_narx.py --peers "$TARGET/bench/peers_narx.json" \

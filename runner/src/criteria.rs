@@ -103,9 +103,10 @@ fn lookup<'a>(summary: &'a serde_json::Value, path: &str) -> Result<&'a serde_js
                     serde_json::Value::Object(map) => map.keys().cloned().collect(),
                     _ => vec![],
                 };
-                let hint = crate::scenario::closest(key, options.iter().map(String::as_str))
-                    .map(|c| format!(" (did you mean `{c}`?)"))
-                    .unwrap_or_default();
+                let hint =
+                    airmotor_sysid::util::names::closest(key, options.iter().map(String::as_str))
+                        .map(|c| format!(" (did you mean `{c}`?)"))
+                        .unwrap_or_default();
                 let at = if walked.is_empty() {
                     "the summary".to_owned()
                 } else {

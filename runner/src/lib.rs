@@ -2,11 +2,10 @@
 //!
 //! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
 //! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
-//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
+//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units;
+//! identification and validation are the `airmotor-sysid` crate.
 
 pub mod criteria;
-pub mod csv;
-pub mod identify;
 pub mod import;
 pub mod master;
 pub mod record;
@@ -14,4 +13,3 @@ pub mod run;
 pub mod scenario;
 pub mod simulate;
 pub mod unit;
-pub mod validate;

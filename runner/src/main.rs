@@ -1,16 +1,17 @@
 //! `airmotor`: the command line of the runner. Exit status 0 when all went well, 1 when a
 //! criterion failed, 2 for an error (one line on stderr).
 
-use airmotor_runner::identify::data::from_csv;
-use airmotor_runner::identify::model::Identified;
-use airmotor_runner::identify::progress::TerminalProgress;
-use airmotor_runner::identify::spec::ModelSpec;
-use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Log};
 use airmotor_runner::record::write_atomic;
 use airmotor_runner::run::run_scenario;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
-use airmotor_runner::validate::predict::Mode;
+use airmotor_sysid::data::from_csv;
+use airmotor_sysid::model::Identified;
+use airmotor_sysid::predict::{Mode, Predictor};
+use airmotor_sysid::study::spec::ModelSpec;
+use airmotor_sysid::study::{self, StudyOptions};
+use airmotor_sysid::util::progress::TerminalProgress;
+use airmotor_sysid::validate::metrics::metrics;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -114,7 +115,7 @@ enum Command {
         /// Output column (measured, for the fit).
         #[arg(long)]
         output: String,
-        /// `osa` (one step ahead) or `free-run`.
+        /// `osa` (one step ahead) or `free-run` (also `mpo`).
         #[arg(long, default_value = "free-run")]
         mode: String,
         /// Write the measured and the predicted output here (CSV, one row per data row).
@@ -202,15 +203,10 @@ fn predict(
             model.display()
         )
     })?;
-    let mode = match mode {
-        "osa" => Mode::OneStep,
-        "free-run" | "mpo" => Mode::FreeRun,
-        other => anyhow::bail!("--mode {other}: use osa or free-run"),
-    };
+    let mode: Mode = mode.parse().map_err(|e| anyhow::anyhow!("--mode {e}"))?;
     let dataset = from_csv(data, input, output, (None, None))?;
-    let prediction = airmotor_runner::validate::Predictor::predict(&model, &dataset, mode);
-    let m =
-        airmotor_runner::validate::metrics::metrics(&dataset.y, &prediction.yhat, &prediction.used);
+    let prediction = model.predict(&dataset, mode);
+    let m = metrics(&dataset.y, &prediction.yhat, &prediction.used);
     println!(
         "{} samples: fit {:.2} %, RMSE {:.6}, MSE {:.6e}",
         m.n, m.fit_percent, m.rmse, m.mse

@@ -2,14 +2,15 @@
 //! (`results.csv`, `summary.json`) atomically, and return the summary as data.
 
 use crate::criteria::{CriterionResult, Signal, check, signal_check};
-use crate::identify::data::Dataset;
-use crate::identify::spec::ModelSpec;
-use crate::identify::study::{self, ModelReport, OrderTable, StudyOptions};
 use crate::import::{Log, Status};
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::{CsvSink, write_atomic};
 use crate::scenario::IdentifySpec;
 use crate::scenario::{Loader, Scenario, ScenarioError};
+use airmotor_sysid::data::Dataset;
+use airmotor_sysid::study::spec::ModelSpec;
+use airmotor_sysid::study::{self, ModelReport, OrderTable, StudyOptions};
+use airmotor_sysid::util::progress::TerminalProgress;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -321,12 +322,7 @@ fn identify(
         remove_offset: spec.remove_offset,
         lags: spec.lags,
     };
-    let report = study::run_with(
-        &data,
-        &specs,
-        &options,
-        &mut crate::identify::progress::TerminalProgress::auto(),
-    )
-    .map_err(|e| fail(e.0))?;
+    let report = study::run_with(&data, &specs, &options, &mut TerminalProgress::auto())
+        .map_err(|e| fail(e.0))?;
     Ok((report.models, report.order_selection))
 }

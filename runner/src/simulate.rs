@@ -5,8 +5,9 @@
 use crate::import::{Fmu, ImportError, Log};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
 use crate::record::CsvSink;
-use crate::scenario::{closest, stimulus};
+use crate::scenario::stimulus;
 use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitError, Value};
+use airmotor_sysid::util::names::closest;
 use model_description::FmiVersion;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};

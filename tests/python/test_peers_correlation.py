@@ -1,5 +1,5 @@
 """Peer test of the correlation tests: the five Billings-Voon functions that ``airmotor identify``
-reports for a model (``runner/src/validate/correlation.rs``) equal a small numpy implementation
+reports for a model (``sysid/src/validate/correlation.rs``) equal a small numpy implementation
 of the same estimator, written here from its definition, to 1e-12.
 
 The runner (``$AIRMOTOR_BIN`` or the newest of ``target/{debug,release}/airmotor``) identifies an

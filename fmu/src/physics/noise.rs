@@ -1,51 +1,32 @@
-//! A small seeded Gaussian noise source (SplitMix64 plus Box-Muller) for the measurement
-//! noise of the ADC: deterministic, serialisable and independent of any global state.
+//! A small seeded Gaussian noise source (the project's SplitMix64 plus Box-Muller, from
+//! `airmotor-rng`) for the measurement noise of the ADC: deterministic, serialisable and
+//! independent of any global state.
 
+use airmotor_rng::SplitMix64;
 use serde::{Deserialize, Serialize};
 
-/// A reproducible stream of standard-normal numbers.
+/// A reproducible stream of standard-normal numbers (serialised as the generator's state and
+/// its spare normal).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GaussianNoise {
-    /// SplitMix64 state.
-    state: u64,
-    /// Second Box-Muller value not yet handed out.
-    spare: Option<f64>,
-}
+#[serde(transparent)]
+pub struct GaussianNoise(SplitMix64);
 
 impl GaussianNoise {
     /// A generator whose stream is fixed by `seed`.
     pub fn new(seed: i32) -> GaussianNoise {
         // Spread the 32-bit seed over the 64-bit state so that nearby seeds differ everywhere.
         let state = (i64::from(seed) as u64) ^ 0x5DEE_CE66_D1CE_4E5B;
-        GaussianNoise { state, spare: None }
+        GaussianNoise(SplitMix64::from_state(state))
     }
 
-    /// Next raw 64-bit value (SplitMix64).
-    fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Next uniform value in the open interval (0, 1).
+    /// Next uniform value in (0, 1] (never 0).
     pub fn uniform(&mut self) -> f64 {
-        // 53 random bits, shifted by half a unit so that 0 never occurs.
-        ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+        self.0.uniform()
     }
 
     /// Next standard-normal value (mean 0, standard deviation 1).
     pub fn gaussian(&mut self) -> f64 {
-        if let Some(z) = self.spare.take() {
-            return z;
-        }
-        let u1 = self.uniform();
-        let u2 = self.uniform();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
-        self.spare = Some(r * s);
-        r * c
+        self.0.normal()
     }
 }
 

@@ -7,6 +7,7 @@ pub mod stimulus;
 use crate::import::{Fmu, Log};
 use crate::master::{Algorithm, Connection, Drive, PortRef, TimeGrid};
 use crate::unit::{Direction, FmuUnit, PortType, Unit, Value};
+use airmotor_sysid::util::names::closest;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -203,31 +204,6 @@ fn line_column(text: &str, at: usize) -> (usize, usize) {
         .unwrap_or(0)
         + 1;
     (line, column)
-}
-
-/// Edit distance, for "did you mean".
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// The closest of `candidates` to `name`, if it is close enough to be a likely typo.
-pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    candidates
-        .map(|c| (distance(name, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(name.len()) / 3).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
 }
 
 /// Reads and checks a scenario, then imports and instantiates its units.
@@ -541,7 +517,7 @@ impl<'a> Loader<'a> {
                 }
             }
             for m in &identify.models {
-                crate::identify::spec::ModelSpec::parse(m.get_ref())
+                airmotor_sysid::study::spec::ModelSpec::parse(m.get_ref())
                     .map_err(|e| self.error(m.span(), e.0))?;
             }
         }
@@ -571,12 +547,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn suggestions_and_positions() {
-        assert_eq!(
-            closest("sped", ["speed", "adc_speed", "time"].into_iter()),
-            Some("speed")
-        );
-        assert_eq!(closest("zzzzzz", ["speed"].into_iter()), None);
+    fn positions() {
         assert_eq!(line_column("a\nbc\nd", 4), (2, 3));
     }
 }

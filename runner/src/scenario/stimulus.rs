@@ -17,6 +17,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use airmotor_rng::{self as rng, SplitMix64};
 use serde::Deserialize;
 
 /// Tolerance, in communication steps, when comparing a time against a switching time.
@@ -429,7 +430,7 @@ impl Signal {
                         Some(h) => run + (k - run) / h * h,
                         None => run,
                     };
-                    min + (max - min) * unit_interval(splitmix64_nth(*seed, segment))
+                    min + (max - min) * rng::unit(SplitMix64::nth(*seed, segment))
                 }
             },
             Inner::Noise {
@@ -440,7 +441,7 @@ impl Signal {
                 start,
             } => match self.sample_index(n, t, *start) {
                 None => *mean,
-                Some(m) => mean + sigma * standard_normal(*seed, m / clock),
+                Some(m) => mean + sigma * SplitMix64::normal_at(*seed, m / clock),
             },
         }
     }
@@ -1244,36 +1245,6 @@ impl Lfsr {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// SplitMix64 (Steele, Lea, Flood 2014), random access.
-// ---------------------------------------------------------------------------------------------
-
-const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
-
-fn splitmix64_mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// The `i`-th output (0-based) of SplitMix64 seeded with `seed`.
-fn splitmix64_nth(seed: u64, i: u64) -> u64 {
-    splitmix64_mix(seed.wrapping_add(i.wrapping_add(1).wrapping_mul(GOLDEN_GAMMA)))
-}
-
-/// Maps 64 random bits to [0, 1) with 53-bit resolution.
-fn unit_interval(x: u64) -> f64 {
-    (x >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-}
-
-/// The `k`-th standard normal of the seed: Box-Muller on SplitMix64 outputs `2k`, `2k + 1`.
-fn standard_normal(seed: u64, k: u64) -> f64 {
-    // (0, 1]: the logarithm stays finite.
-    let u1 = 1.0 - unit_interval(splitmix64_nth(seed, 2 * k));
-    let u2 = unit_interval(splitmix64_nth(seed, 2 * k + 1));
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
 /// Serde default of one.
 fn one() -> u64 {
     1
@@ -1283,7 +1254,7 @@ fn one() -> u64 {
 // CSV tables.
 // ---------------------------------------------------------------------------------------------
 
-use crate::csv::split_fields;
+use airmotor_sysid::data::csv::split_fields;
 
 struct Table {
     points: Vec<(f64, f64)>,
@@ -1918,16 +1889,6 @@ mod tests {
         signal(&format!(
             "kind = 'aprbs'\nmin = 750\nmax = 1300\nregister = 9\nclock = 4\nseed = 42\n{extra}"
         ))
-    }
-
-    #[test]
-    fn splitmix64_matches_the_reference() {
-        // Reference outputs of SplitMix64 seeded with 0.
-        assert_eq!(splitmix64_nth(0, 0), 0xE220_A839_7B1D_CDAF);
-        assert_eq!(splitmix64_nth(0, 1), 0x6E78_9E6A_A1B9_65F4);
-        assert_eq!(splitmix64_nth(0, 2), 0x06C4_5D18_8009_454F);
-        assert!(unit_interval(u64::MAX) < 1.0);
-        assert_eq!(unit_interval(0), 0.0);
     }
 
     #[test]
