@@ -7,6 +7,7 @@ use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
 use crate::record::CsvSink;
 use crate::scenario::stimulus;
 use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitError, Value};
+use airmotor_sysid::data::csv::Csv;
 use airmotor_sysid::util::names::closest;
 use model_description::FmiVersion;
 use std::fmt::Write;
@@ -83,21 +84,15 @@ fn find_port(unit: &dyn Unit, name: &str, what: &str) -> Result<usize, SimulateE
         })
 }
 
-/// The input columns of a CSV header (after `time`).
+/// The input columns of a CSV file's header (after `time`), read by the one CSV reader.
 fn csv_columns(path: &Path) -> Result<Vec<String>, SimulateError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SimulateError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let header = text.lines().next().unwrap_or_default();
-    let names: Vec<String> = header
-        .split(',')
-        .map(|n| n.trim().trim_matches('"').to_owned())
-        .collect();
+    let csv = Csv::open(path).map_err(|e| SimulateError::Option(e.to_string()))?;
+    let names = csv.names();
     if names.first().map(String::as_str) != Some("time") {
         return Err(SimulateError::Option(format!(
-            "{}: line 1: the first column must be `time`",
-            path.display()
+            "{}: line {}: the first column must be `time`",
+            path.display(),
+            csv.header_line()
         )));
     }
     Ok(names[1..].to_vec())

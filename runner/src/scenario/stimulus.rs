@@ -1254,7 +1254,7 @@ fn one() -> u64 {
 // CSV tables.
 // ---------------------------------------------------------------------------------------------
 
-use airmotor_sysid::data::csv::split_fields;
+use airmotor_sysid::data::csv::{Csv, CsvError};
 
 struct Table {
     points: Vec<(f64, f64)>,
@@ -1262,7 +1262,8 @@ struct Table {
     name: String,
 }
 
-/// Reads a CSV table; an error names the key at fault (`file` or `column`) and what is wrong.
+/// Reads a CSV table (the project's one reader: quotes, BOM, CRLF, text columns; every row as
+/// wide as the header); an error names the key at fault (`file` or `column`) and what is wrong.
 fn load_table(
     file: &Path,
     base_dir: &Path,
@@ -1271,32 +1272,47 @@ fn load_table(
     let in_file = |m: String| ("file", m);
     let shown = file.display();
     let resolved = base_dir.join(file);
-    let text = std::fs::read_to_string(&resolved)
-        .map_err(|e| format!("cannot read '{shown}' ({}): {e}", resolved.display()))
-        .map_err(in_file)?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mut lines = text
-        .split('\n')
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .filter(|(_, l)| !l.trim().is_empty());
-    let Some((header_line, header)) = lines.next() else {
-        return Err(in_file(format!(
-            "'{shown}' is empty: expected a header row (time, value, ...) and data rows"
-        )));
-    };
-    let names =
-        split_fields(header).map_err(|e| in_file(format!("{shown} line {header_line}: {e}")))?;
+    let csv = Csv::open(&resolved).map_err(|e| {
+        in_file(match e {
+            CsvError::Io { source, .. } => {
+                format!("cannot read '{shown}' ({}): {source}", resolved.display())
+            }
+            other => other.to_string(),
+        })
+    })?;
+    let names = csv.names();
     if names.len() < 2 {
         return Err(in_file(format!(
-            "{shown} line {header_line}: the header has {} column ('{}'); a time column and at \
-             least one value column are needed",
+            "{shown} line {}: the header has {} column ('{}'); a time column and at least one \
+             value column are needed",
+            csv.header_line(),
             names.len(),
             names.join("', '")
         )));
     }
-    let index = resolve_column(&names, column, &shown.to_string()).map_err(|m| ("column", m))?;
-    read_rows(lines, &names, index, &shown.to_string()).map_err(in_file)
+    let index = resolve_column(names, column, &shown.to_string()).map_err(|m| ("column", m))?;
+    let mut values = csv.read(&[0, index]).map_err(|e| in_file(e.to_string()))?;
+    let v = values.pop().unwrap_or_default();
+    let t = values.pop().unwrap_or_default();
+    if t.is_empty() {
+        return Err(in_file(format!(
+            "'{shown}' has no data rows after the header"
+        )));
+    }
+    if let Some(k) = (1..t.len()).find(|&k| t[k] < t[k - 1]) {
+        let line = csv.line_of_row(k).unwrap_or(0);
+        return Err(in_file(format!(
+            "{shown} line {line}: time {} is less than the previous row's time {} (times must \
+             be non-decreasing)",
+            t[k],
+            t[k - 1]
+        )));
+    }
+    Ok(Table {
+        points: t.into_iter().zip(v).collect(),
+        column: index + 1,
+        name: names[index].clone(),
+    })
 }
 
 /// 0-based index of the value column named by the `column` key (default: the second).
@@ -1338,65 +1354,6 @@ fn resolve_column(
             }
         }
     }
-}
-
-/// Parses the data rows (after the header) into time-ordered points of column `index`.
-fn read_rows<'a>(
-    lines: impl Iterator<Item = (usize, &'a str)>,
-    names: &[String],
-    index: usize,
-    shown: &str,
-) -> Result<Table, String> {
-    let name = names[index].clone();
-    let number = |cell: &str, line: usize, col: usize| -> Result<f64, String> {
-        let label = if col == 0 {
-            format!("column 1 ('{}', time)", names[0])
-        } else {
-            format!("column {} ('{}')", col + 1, names[col])
-        };
-        if cell.is_empty() {
-            return Err(format!(
-                "{shown} line {line}: empty cell in {label}; expected a number"
-            ));
-        }
-        match cell.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            Ok(_) => Err(format!(
-                "{shown} line {line}: '{cell}' is not a finite number in {label}"
-            )),
-            Err(_) => Err(format!(
-                "{shown} line {line}: '{cell}' is not a number in {label}"
-            )),
-        }
-    };
-    let mut points: Vec<(f64, f64)> = Vec::new();
-    for (line, row) in lines {
-        let fields = split_fields(row).map_err(|e| format!("{shown} line {line}: {e}"))?;
-        let Some(value_cell) = fields.get(index) else {
-            return Err(format!(
-                "{shown} line {line}: has {} column(s), but column {} ('{name}') is needed",
-                fields.len(),
-                index + 1
-            ));
-        };
-        let t = number(&fields[0], line, 0)?;
-        let v = number(value_cell, line, index)?;
-        if let Some(prev) = points.last().map(|p| p.0).filter(|&prev| t < prev) {
-            return Err(format!(
-                "{shown} line {line}: time {t} is less than the previous row's time {prev} \
-                 (times must be non-decreasing)"
-            ));
-        }
-        points.push((t, v));
-    }
-    if points.is_empty() {
-        return Err(format!("'{shown}' has no data rows after the header"));
-    }
-    Ok(Table {
-        points,
-        column: index + 1,
-        name,
-    })
 }
 
 #[cfg(test)]
@@ -2073,13 +2030,13 @@ mod tests {
             "t,v\n0,1\n1,2\n2,3\n3,4\n4,5\n5,abc\n",
             "",
             "file",
-            "bad.csv line 7: 'abc' is not a number in column 2 ('v')",
+            "bad.csv: line 7: column 2 (`v`): `abc` is not a number",
         );
         check(
             "t,v\n0,1\n\n1x,2\n",
             "",
             "file",
-            "line 4: '1x' is not a number in column 1 ('t', time)",
+            "line 4: column 1 (`t`): `1x` is not a number",
         );
         check(
             "t,v\n0,1\n2,2\n1,3\n",
@@ -2091,13 +2048,35 @@ mod tests {
             "t,v\n0,1\n1\n",
             "",
             "file",
-            "line 3: has 1 column(s), but column 2 ('v')",
+            "line 3: 1 field, the header has 2",
         );
-        check("t,v\n0,\n", "", "file", "line 2: empty cell in column 2");
-        check("t,v\n0,inf\n", "", "file", "'inf' is not a finite number");
-        check("t,v\n0,\"1\n", "", "file", "line 2: unterminated quote");
+        check(
+            "t,v\n0,\n",
+            "",
+            "file",
+            "line 2: column 2 (`v`): an empty cell where a number is needed",
+        );
+        check(
+            "t,v,note\n0,1,a\n1,2\n",
+            "",
+            "file",
+            "line 3: 2 fields, the header has 3",
+        );
+        check(
+            "t,v,note\n0,1,a\n1,2,b,c\n",
+            "",
+            "file",
+            "line 3: 4 fields, the header has 3",
+        );
+        check("t,v\n0,inf\n", "", "file", "`inf` is not a finite number");
+        check(
+            "t,v\n0,\"1\n",
+            "",
+            "file",
+            "line 2: a field opened with `\"` is not closed",
+        );
         check("t,v\n\n", "", "file", "no data rows");
-        check("\n \n", "", "file", "is empty");
+        check("\n \n", "", "file", "the file is empty");
         check("time\n0\n", "", "file", "line 1: the header has 1 column");
         check("t,v\n0,1\n", "column = 1", "column", "time column");
         check("t,v\n0,1\n", "column = 3", "column", "use 2..=2");

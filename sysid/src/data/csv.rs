@@ -1,163 +1,809 @@
-//! Reading numeric CSV files: a header row of (optionally quoted) names, then rows of numbers.
-//! Every value is read as f64, whatever it looks like (`1`, `1.0`, `1e3`), so integer-typed
-//! columns such as a binary PRBS never truncate anything downstream. Errors name the file,
-//! the line and the column.
+//! The one CSV reader (identification data, `airmotor predict`, simulation input files and
+//! scenario tables): CSV as users have it.
+//!
+//! - A header row of names, then data rows; `,` separates fields. Fields may be quoted (`"a, b"`,
+//!   `""` for a quote inside, line breaks inside); spaces and tabs around a field are dropped.
+//!   A UTF-8 byte-order mark, CRLF line ends and blank lines are accepted.
+//! - Only the columns asked for are parsed ([`Csv::read`]): the others may hold anything (text
+//!   such as `split,train`), but every row must have as many fields as the header: a row with
+//!   more or fewer is an error with its line.
+//! - A value is read as f64 whatever it looks like (`1`, `1.0`, `1e3`, `"2"`; `true` / `false`
+//!   as 1 / 0), so an integer column such as a binary PRBS never truncates anything downstream.
+//!   An empty cell, a cell that is not a number and a non-finite one (`nan`, `inf`) are errors
+//!   that name the line, the column and the text.
+//!
+//! Speed: the file is read in one piece and each wanted field parsed in place (`fast-float2`,
+//! correctly rounded); a file without quote characters below its header is cut into chunks at
+//! line ends and parsed on all cores. Results do not depend on the number of chunks.
 
 use crate::util::names::did_you_mean;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-/// A CSV file's columns.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CsvTable {
-    /// Where it came from.
-    pub path: PathBuf,
-    /// Column names from the header.
-    pub names: Vec<String>,
-    /// Values by column.
-    pub columns: Vec<Vec<f64>>,
-}
-
 /// Why a CSV file cannot be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{path}: {message}", path = .path.display())]
-pub struct CsvError {
-    /// The file.
-    pub path: PathBuf,
-    /// What is wrong, with the line and column.
-    pub message: String,
+#[derive(Debug, thiserror::Error)]
+pub enum CsvError {
+    /// The file could not be read.
+    #[error("{path}: cannot read: {source}", path = .path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// A line is wrong.
+    #[error("{path}: line {line}: {message}", path = .path.display())]
+    Line {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based, counted in the file as it is).
+        line: usize,
+        /// What is wrong, and with which column.
+        message: String,
+    },
+    /// The file as a whole does not fit (empty, no such column).
+    #[error("{path}: {message}", path = .path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
 }
 
-/// Splits one CSV line into trimmed fields, honouring double quotes (`""` inside quotes).
-pub fn split_fields(line: &str) -> Result<Vec<String>, String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        if quoted {
-            if c == '"' {
-                if chars.peek() == Some(&'"') {
-                    chars.next();
-                    cur.push('"');
-                } else {
-                    quoted = false;
-                }
-            } else {
-                cur.push(c);
-            }
-        } else if c == '"' && cur.trim().is_empty() {
-            cur.clear();
-            quoted = true;
-        } else if c == ',' {
-            out.push(cur.trim().to_string());
-            cur.clear();
+/// A CSV file read into memory, its header parsed; [`Csv::read`] parses the columns asked for.
+#[derive(Debug, Clone)]
+pub struct Csv {
+    path: PathBuf,
+    bytes: Vec<u8>,
+    /// Where the data rows start (after the header's line end).
+    body: usize,
+    /// The line the data rows start on.
+    body_line: usize,
+    /// The line of the header.
+    header_line: usize,
+    names: Vec<String>,
+}
+
+/// Below this many bytes of data rows the file is parsed on one thread.
+const PARALLEL_BYTES: usize = 1 << 22;
+
+/// The most chunks a file is cut into.
+const MAX_CHUNKS: usize = 8;
+
+impl Csv {
+    /// Reads the file and its header (the first non-blank line).
+    pub fn open(path: &Path) -> Result<Csv, CsvError> {
+        let bytes = std::fs::read(path).map_err(|source| CsvError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Csv::from_bytes(path, bytes)
+    }
+
+    /// The same for a file's contents already in memory (`path` is for messages).
+    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Csv, CsvError> {
+        let mut csv = Csv {
+            path: path.to_owned(),
+            bytes,
+            body: 0,
+            body_line: 1,
+            header_line: 1,
+            names: Vec::new(),
+        };
+        let start = if csv.bytes.starts_with(b"\xEF\xBB\xBF") {
+            3
         } else {
-            cur.push(c);
+            0
+        };
+        let mut cursor = Cursor {
+            bytes: &csv.bytes,
+            pos: start,
+            line: 1,
+        };
+        cursor.skip_blank_lines();
+        if cursor.at_end() {
+            return Err(csv.file_error("the file is empty: expected a header row of column names"));
+        }
+        csv.header_line = cursor.line;
+        let mut names = Vec::new();
+        cursor
+            .record(|_, field| {
+                names.push(field.text().into_owned());
+                Ok(())
+            })
+            .map_err(|e| csv.line_error(e.line, e.message))?;
+        csv.body = cursor.pos;
+        csv.body_line = cursor.line;
+        csv.names = names;
+        Ok(csv)
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The column names, in file order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The line of the header row.
+    pub fn header_line(&self) -> usize {
+        self.header_line
+    }
+
+    /// The 0-based index of the column named `name`, if there is one.
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The 0-based index of the column named `name`, or an error with the closest name (and
+    /// one if the name stands in the header more than once).
+    pub fn column(&self, name: &str) -> Result<usize, CsvError> {
+        let mut at = self.names.iter().enumerate().filter(|(_, n)| *n == name);
+        match (at.next(), at.next()) {
+            (Some((i, _)), None) => Ok(i),
+            (Some((i, _)), Some((j, _))) => Err(self.line_error(
+                self.header_line,
+                format!(
+                    "the column name `{name}` stands twice (columns {} and {}): rename one",
+                    i + 1,
+                    j + 1
+                ),
+            )),
+            (None, _) => Err(self.file_error(format!(
+                "no column `{name}`{}; the columns are {}",
+                did_you_mean(name, self.names.iter().map(String::as_str)),
+                self.names.join(", ")
+            ))),
         }
     }
-    if quoted {
-        return Err(
-            "unterminated quote (a field opened with \" is not closed on this line)".into(),
-        );
-    }
-    out.push(cur.trim().to_string());
-    Ok(out)
-}
 
-/// Reads a numeric CSV file.
-pub fn read(path: &Path) -> Result<CsvTable, CsvError> {
-    let fail = |message: String| CsvError {
-        path: path.to_owned(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mut lines = text
-        .split('\n')
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (header_line, header) = lines
-        .next()
-        .ok_or_else(|| fail("the file is empty: expected a header row".into()))?;
-    let names = split_fields(header).map_err(|e| fail(format!("line {header_line}: {e}")))?;
-    let mut columns = vec![Vec::new(); names.len()];
-    for (line, row) in lines {
-        let fields = split_fields(row).map_err(|e| fail(format!("line {line}: {e}")))?;
-        if fields.len() != names.len() {
-            return Err(fail(format!(
-                "line {line}: {} values, the header has {} columns",
-                fields.len(),
-                names.len()
+    /// The values of the columns `columns` (0-based indices, any order, repeats allowed), one
+    /// vector each in that order, row by row. Every row is checked for its number of fields;
+    /// only these columns are parsed.
+    pub fn read(&self, columns: &[usize]) -> Result<Vec<Vec<f64>>, CsvError> {
+        let width = self.names.len();
+        if let Some(&bad) = columns.iter().find(|&&c| c >= width) {
+            return Err(self.file_error(format!(
+                "column {} asked for, the header has {width}",
+                bad + 1
             )));
         }
-        for (c, cell) in fields.iter().enumerate() {
-            let value = match cell.as_str() {
-                "true" | "True" => Ok(1.0),
-                "false" | "False" => Ok(0.0),
-                text => text.parse::<f64>(),
-            };
-            match value {
-                Ok(v) => columns[c].push(v),
-                Err(_) => {
-                    return Err(fail(format!(
-                        "line {line}, column {} (`{}`): `{cell}` is not a number",
-                        c + 1,
-                        names[c]
-                    )));
-                }
+        // slot[c]: where column c's values go (the first request of it; repeats are copied).
+        let mut slot = vec![None; width];
+        for (k, &c) in columns.iter().enumerate() {
+            slot[c].get_or_insert(k);
+        }
+        let body = &self.bytes[self.body..];
+        let chunks = self.chunks(body);
+        // Each chunk writes its rows into its own part of the columns: at most one row per line
+        // end (and one for a last line without one), so the parts are sized by counting those.
+        let bounds = in_parallel(&chunks, |r| {
+            let c = &body[r.clone()];
+            memchr::memchr_iter(b'\n', c).count()
+                + usize::from(c.last().is_some_and(|&b| b != b'\n'))
+        });
+        let total: usize = bounds.iter().sum();
+        let mut values: Vec<Vec<f64>> = (0..columns.len()).map(|_| vec![0.0; total]).collect();
+        let mut parts: Vec<Vec<&mut [f64]>> = chunks.iter().map(|_| Vec::new()).collect();
+        for column in values.iter_mut() {
+            let mut rest = column.as_mut_slice();
+            for (part, &bound) in parts.iter_mut().zip(&bounds) {
+                let (mine, later) = rest.split_at_mut(bound);
+                part.push(mine);
+                rest = later;
             }
         }
+        let jobs: Vec<(Range<usize>, Vec<&mut [f64]>)> = chunks.into_iter().zip(parts).collect();
+        let results = in_parallel_mut(jobs, |(range, out)| {
+            let mut cursor = Cursor {
+                bytes: &body[..range.end],
+                pos: range.start,
+                line: 0,
+            };
+            let rows = rows(&mut cursor, &slot, width, out);
+            (rows, cursor.line)
+        });
+        // Line numbers: each chunk counted its own from 0; the first error in file order wins.
+        let mut line0 = self.body_line;
+        let mut kept = Vec::with_capacity(results.len());
+        for (rows, lines) in results {
+            match rows {
+                Ok(n) => kept.push(n),
+                Err(fault) => {
+                    return Err(self.line_error(line0 + fault.line, fault.describe(&self.names)));
+                }
+            }
+            line0 += lines;
+        }
+        // Close the gaps that blank lines left at the ends of the parts.
+        for column in values.iter_mut() {
+            let (mut to, mut from) = (0, 0);
+            for (&n, &bound) in kept.iter().zip(&bounds) {
+                if to != from {
+                    column.copy_within(from..from + n, to);
+                }
+                to += n;
+                from += bound;
+            }
+            column.truncate(to);
+        }
+        for (k, &c) in columns.iter().enumerate() {
+            if let Some(first) = slot[c].filter(|&f| f != k) {
+                values[k] = values[first].clone();
+            }
+        }
+        Ok(values)
     }
-    Ok(CsvTable {
-        path: path.to_owned(),
-        names,
-        columns,
+
+    /// The line data row `row` (0-based) starts on, for messages about a value found wrong
+    /// after reading (e.g. time going back); `None` past the last row.
+    pub fn line_of_row(&self, row: usize) -> Option<usize> {
+        let mut cursor = Cursor {
+            bytes: &self.bytes,
+            pos: self.body,
+            line: self.body_line,
+        };
+        let mut k = 0;
+        loop {
+            cursor.skip_blank_lines();
+            if cursor.at_end() {
+                return None;
+            }
+            if k == row {
+                return Some(cursor.line);
+            }
+            cursor.record(|_, _| Ok(())).ok()?;
+            k += 1;
+        }
+    }
+
+    /// The body cut into chunks at line ends: one unless the body is large, the machine has
+    /// several cores and no quote character could put a line end inside a field.
+    fn chunks(&self, body: &[u8]) -> Vec<Range<usize>> {
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let n = cores
+            .min(MAX_CHUNKS)
+            .min(body.len() / PARALLEL_BYTES)
+            .max(1);
+        if n == 1 || memchr::memchr(b'"', body).is_some() {
+            return std::iter::once(0..body.len()).collect();
+        }
+        let mut cuts = vec![0];
+        for k in 1..n {
+            let at = (body.len() * k / n).max(*cuts.last().unwrap_or(&0));
+            let end = memchr::memchr(b'\n', &body[at..]).map_or(body.len(), |i| at + i + 1);
+            cuts.push(end);
+        }
+        cuts.push(body.len());
+        cuts.windows(2).map(|w| w[0]..w[1]).collect()
+    }
+
+    fn line_error(&self, line: usize, message: String) -> CsvError {
+        CsvError::Line {
+            path: self.path.clone(),
+            line,
+            message,
+        }
+    }
+
+    fn file_error(&self, message: impl Into<String>) -> CsvError {
+        CsvError::File {
+            path: self.path.clone(),
+            message: message.into(),
+        }
+    }
+}
+
+/// `f` of every item, the first on this thread and the others on threads of their own.
+fn in_parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    match items {
+        [] => Vec::new(),
+        [one] => vec![f(one)],
+        [first, rest @ ..] => std::thread::scope(|s| {
+            let f = &f;
+            let handles: Vec<_> = rest.iter().map(|item| s.spawn(move || f(item))).collect();
+            let mut out = vec![f(first)];
+            out.extend(handles.into_iter().map(join));
+            out
+        }),
+    }
+}
+
+/// The same for items handed over by value.
+fn in_parallel_mut<T: Send, R: Send>(items: Vec<T>, f: impl Fn(T) -> R + Sync) -> Vec<R> {
+    let mut items = items.into_iter();
+    let Some(first) = items.next() else {
+        return Vec::new();
+    };
+    std::thread::scope(|s| {
+        let f = &f;
+        let handles: Vec<_> = items.map(|item| s.spawn(move || f(item))).collect();
+        let mut out = vec![f(first)];
+        out.extend(handles.into_iter().map(join));
+        out
     })
 }
 
-impl CsvTable {
-    /// The column named `name`, or an error with the closest name.
-    pub fn column(&self, name: &str) -> Result<&[f64], CsvError> {
-        match self.names.iter().position(|n| n == name) {
-            Some(i) => Ok(&self.columns[i]),
-            None => {
-                let hint = did_you_mean(name, self.names.iter().map(String::as_str));
-                Err(CsvError {
-                    path: self.path.clone(),
-                    message: format!(
-                        "no column `{name}`{hint}; the columns are {}",
-                        self.names.join(", ")
-                    ),
-                })
+/// A scoped thread's result (its panic, if it panicked, goes on here).
+fn join<R>(handle: std::thread::ScopedJoinHandle<'_, R>) -> R {
+    match handle.join() {
+        Ok(r) => r,
+        Err(panic) => std::panic::resume_unwind(panic),
+    }
+}
+
+/// What is wrong at a place of a chunk (its line counted from the chunk's start).
+#[derive(Debug)]
+struct Fault {
+    line: usize,
+    kind: FaultKind,
+}
+
+#[derive(Debug)]
+enum FaultKind {
+    /// A field opened with a quote is not closed.
+    Unterminated,
+    /// A row with `fields` fields where the header has `width`.
+    Width { fields: usize, width: usize },
+    /// An empty cell in column `column`.
+    Empty { column: usize },
+    /// Text that is not a number in column `column`.
+    NotNumber { column: usize, text: String },
+    /// A number that is not finite.
+    NotFinite { column: usize, text: String },
+}
+
+impl Fault {
+    fn describe(&self, names: &[String]) -> String {
+        let col = |c: &usize| format!("column {} (`{}`)", c + 1, names[*c]);
+        match &self.kind {
+            FaultKind::Unterminated => {
+                "a field opened with `\"` is not closed before the end of the file".into()
+            }
+            FaultKind::Width { fields, width } => format!(
+                "{fields} field{}, the header has {width} (every row needs one field per \
+                 column)",
+                if *fields == 1 { "" } else { "s" }
+            ),
+            FaultKind::Empty { column } => {
+                format!("{}: an empty cell where a number is needed", col(column))
+            }
+            FaultKind::NotNumber { column, text } => {
+                format!("{}: `{text}` is not a number", col(column))
+            }
+            FaultKind::NotFinite { column, text } => {
+                format!("{}: `{text}` is not a finite number", col(column))
             }
         }
     }
+}
+
+/// A header record's fault, said in words.
+struct HeaderFault {
+    line: usize,
+    message: String,
+}
+
+/// A field as found: a slice of the file, or the unquoted text of a quoted field.
+enum Field<'a> {
+    Raw(&'a [u8]),
+    Owned(Vec<u8>),
+}
+
+impl Field<'_> {
+    fn bytes(&self) -> &[u8] {
+        match self {
+            Field::Raw(b) => b,
+            Field::Owned(b) => b,
+        }
+    }
+
+    fn text(&self) -> std::borrow::Cow<'_, str> {
+        String::from_utf8_lossy(self.bytes())
+    }
+}
+
+/// A position in the bytes and its line (counted from wherever the cursor started).
+struct Cursor<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+fn is_space(b: u8) -> bool {
+    b == b' ' || b == b'\t'
+}
+
+fn trim(mut b: &[u8]) -> &[u8] {
+    while let [first, rest @ ..] = b {
+        if is_space(*first) || *first == b'\r' {
+            b = rest;
+        } else {
+            break;
+        }
+    }
+    while let [rest @ .., last] = b {
+        if is_space(*last) || *last == b'\r' {
+            b = rest;
+        } else {
+            break;
+        }
+    }
+    b
+}
+
+impl<'a> Cursor<'a> {
+    fn at_end(&self) -> bool {
+        self.pos >= self.bytes.len()
+    }
+
+    /// Skips lines holding nothing but spaces, tabs and a line end.
+    fn skip_blank_lines(&mut self) {
+        let mut p = self.pos;
+        while p < self.bytes.len() {
+            match self.bytes[p] {
+                b' ' | b'\t' | b'\r' => p += 1,
+                b'\n' => {
+                    p += 1;
+                    self.pos = p;
+                    self.line += 1;
+                }
+                _ => return,
+            }
+        }
+        self.pos = p;
+    }
+
+    /// One record of any fields (the header), each handed to `field(index, text)`; the cursor
+    /// ends after the record's line end.
+    fn record(
+        &mut self,
+        mut field: impl FnMut(usize, Field<'a>) -> Result<(), HeaderFault>,
+    ) -> Result<(), HeaderFault> {
+        let mut k = 0;
+        loop {
+            let (f, end) = self.field().map_err(|line| HeaderFault {
+                line,
+                message: "a field opened with `\"` is not closed before the end of the file".into(),
+            })?;
+            field(k, f)?;
+            k += 1;
+            if end {
+                return Ok(());
+            }
+        }
+    }
+
+    /// The next field and whether it ended its record (line end or end of the file); the
+    /// cursor ends after its separator. Err: an unterminated quote (the line it opened on).
+    #[inline]
+    fn field(&mut self) -> Result<(Field<'a>, bool), usize> {
+        let b = self.bytes;
+        let mut p = self.pos;
+        while p < b.len() && is_space(b[p]) {
+            p += 1;
+        }
+        if p < b.len() && b[p] == b'"' {
+            return self.quoted(p);
+        }
+        let start = p;
+        while p < b.len() && b[p] != b',' && b[p] != b'\n' {
+            p += 1;
+        }
+        let end = p >= b.len() || b[p] == b'\n';
+        let text = trim(&b[start..p]);
+        self.pos = p + 1;
+        if end && p < b.len() {
+            self.line += 1;
+        }
+        Ok((Field::Raw(text), end))
+    }
+
+    /// A quoted field opening at `open`: up to the closing quote (`""` is a quote, line ends
+    /// are kept), then anything up to the separator is appended, trimmed.
+    #[cold]
+    fn quoted(&mut self, open: usize) -> Result<(Field<'a>, bool), usize> {
+        let b = self.bytes;
+        let opened_on = self.line;
+        let mut out = Vec::new();
+        let mut p = open + 1;
+        loop {
+            let Some(i) = memchr::memchr(b'"', &b[p..]) else {
+                return Err(opened_on);
+            };
+            let chunk = &b[p..p + i];
+            self.line += chunk.iter().filter(|&&c| c == b'\n').count();
+            out.extend_from_slice(chunk);
+            p += i + 1;
+            if b.get(p) == Some(&b'"') {
+                out.push(b'"');
+                p += 1;
+            } else {
+                break;
+            }
+        }
+        let start = p;
+        while p < b.len() && b[p] != b',' && b[p] != b'\n' {
+            p += 1;
+        }
+        let rest = trim(&b[start..p]);
+        if !rest.is_empty() {
+            out.extend_from_slice(rest);
+        }
+        let end = p >= b.len() || b[p] == b'\n';
+        self.pos = p + 1;
+        if end && p < b.len() {
+            self.line += 1;
+        }
+        Ok((Field::Owned(out), end))
+    }
+
+    /// Skips the rest of an unquoted field (the cursor after its separator); whether it ended
+    /// the record.
+    #[inline]
+    fn skip_unquoted(&mut self) -> bool {
+        let b = self.bytes;
+        let mut p = self.pos;
+        while p < b.len() && b[p] != b',' && b[p] != b'\n' {
+            p += 1;
+        }
+        let end = p >= b.len() || b[p] == b'\n';
+        self.pos = p + 1;
+        if end && p < b.len() {
+            self.line += 1;
+        }
+        end
+    }
+}
+
+/// Parses the data rows under the cursor: each field of a wanted column (`slot[c]`: which
+/// output) into row `r` of `values[slot]`, every row checked for `width` fields; the number of
+/// rows.
+fn rows(
+    cursor: &mut Cursor,
+    slot: &[Option<usize>],
+    width: usize,
+    mut values: Vec<&mut [f64]>,
+) -> Result<usize, Fault> {
+    let mut row = 0;
+    loop {
+        cursor.skip_blank_lines();
+        if cursor.at_end() {
+            return Ok(row);
+        }
+        let line = cursor.line;
+        let fault = |kind| Fault { line, kind };
+        let mut column = 0;
+        loop {
+            let wanted = slot.get(column).copied().flatten();
+            let end = match wanted {
+                Some(k) => {
+                    let (value, end) = number(cursor, column).map_err(fault)?;
+                    values[k][row] = value;
+                    end
+                }
+                None => {
+                    let b = cursor.bytes;
+                    let mut p = cursor.pos;
+                    while p < b.len() && is_space(b[p]) {
+                        p += 1;
+                    }
+                    if p < b.len() && b[p] == b'"' {
+                        cursor
+                            .quoted(p)
+                            .map_err(|l| Fault {
+                                line: l,
+                                kind: FaultKind::Unterminated,
+                            })?
+                            .1
+                    } else {
+                        cursor.skip_unquoted()
+                    }
+                }
+            };
+            column += 1;
+            if end {
+                break;
+            }
+        }
+        if column != width {
+            return Err(fault(FaultKind::Width {
+                fields: column,
+                width,
+            }));
+        }
+        row += 1;
+    }
+}
+
+/// The number in the field at the cursor (column `column`), and whether the field ended its
+/// record.
+#[inline]
+fn number(cursor: &mut Cursor, column: usize) -> Result<(f64, bool), FaultKind> {
+    let b = cursor.bytes;
+    let mut p = cursor.pos;
+    while p < b.len() && is_space(b[p]) {
+        p += 1;
+    }
+    // Fast path: a number right there, then spaces and the separator.
+    if let Ok((v, n)) = fast_float2::parse_partial::<f64, _>(&b[p..]) {
+        let mut q = p + n;
+        while q < b.len() && (is_space(b[q]) || b[q] == b'\r') {
+            q += 1;
+        }
+        if q >= b.len() || b[q] == b',' || b[q] == b'\n' {
+            let end = q >= b.len() || b[q] == b'\n';
+            if !v.is_finite() {
+                return Err(FaultKind::NotFinite {
+                    column,
+                    text: String::from_utf8_lossy(trim(&b[p..q])).into_owned(),
+                });
+            }
+            cursor.pos = q + 1;
+            if end && q < b.len() {
+                cursor.line += 1;
+            }
+            return Ok((v, end));
+        }
+    }
+    // Anything else: the whole field (quoted or not), then its value.
+    let (field, end) = cursor.field().map_err(|_| FaultKind::Unterminated)?;
+    let text = trim(field.bytes());
+    let value = match text {
+        b"" => return Err(FaultKind::Empty { column }),
+        b"true" | b"True" => 1.0,
+        b"false" | b"False" => 0.0,
+        t => fast_float2::parse::<f64, _>(t).map_err(|_| FaultKind::NotNumber {
+            column,
+            text: String::from_utf8_lossy(t).into_owned(),
+        })?,
+    };
+    if !value.is_finite() {
+        return Err(FaultKind::NotFinite {
+            column,
+            text: String::from_utf8_lossy(text).into_owned(),
+        });
+    }
+    Ok((value, end))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn csv(text: &str) -> Result<Csv, CsvError> {
+        Csv::from_bytes(Path::new("d.csv"), text.as_bytes().to_vec())
+    }
+
+    fn read(text: &str, columns: &[&str]) -> Result<Vec<Vec<f64>>, CsvError> {
+        let c = csv(text)?;
+        let idx = columns
+            .iter()
+            .map(|n| c.column(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        c.read(&idx)
+    }
+
+    fn error(text: &str, columns: &[&str]) -> String {
+        read(text, columns).expect_err("an error").to_string()
+    }
+
     #[test]
-    fn integers_read_as_floats_and_errors_name_the_line() {
-        let dir = tempfile::tempdir().expect("dir");
-        let path = dir.path().join("d.csv");
-        std::fs::write(&path, "\"time\",\"u\",\"y\"\r\n0,1,0.5\n0.1,0,1e-3\n").expect("write");
-        let t = read(&path).expect("read");
-        assert_eq!(t.column("u").expect("u"), [1.0, 0.0]);
-        assert!(
-            t.column("yy")
-                .expect_err("typo")
-                .to_string()
-                .contains("did you mean `y`?")
+    fn integers_booleans_and_quoted_numbers_read_as_floats() {
+        let v = read(
+            "\"time\",\"u\",\"y\"\r\n0,1,0.5\n0.1,true,\"1e-3\"\n",
+            &["u", "y"],
+        )
+        .expect("read");
+        assert_eq!(v, [vec![1.0, 1.0], vec![0.5, 1e-3]]);
+        assert!(error("time,u,y\n0,1,2\n", &["yy"]).contains("no column `yy` (did you mean `y`?)"));
+    }
+
+    #[test]
+    fn bom_crlf_quoted_header_blank_lines_and_text_columns() {
+        let text = "\u{feff}\"time [s]\" , \"valve, counts\",\"say \"\"hi\"\"\",split\r\n\r\n \
+                    0 , 1 ,x,train\r\n\"2\",  3,\"a, \"\"b\"\"\",test\r\n";
+        let c = csv(text).expect("header");
+        assert_eq!(
+            c.names(),
+            ["time [s]", "valve, counts", "say \"hi\"", "split"]
         );
-        std::fs::write(&path, "time,u\n0,1\n0.1,x\n").expect("write");
+        let v = c.read(&[0, 1]).expect("read");
+        assert_eq!(v, [vec![0.0, 2.0], vec![1.0, 3.0]]);
+        // A line end inside a quoted text field is part of it; lines still count right.
+        let e = error("t,note,v\n0,\"two\nlines\",1\n1,x,\n", &["t", "v"]);
         assert!(
-            read(&path)
-                .expect_err("bad")
-                .to_string()
-                .contains("line 3, column 2 (`u`): `x` is not a number")
+            e.ends_with("line 4: column 3 (`v`): an empty cell where a number is needed"),
+            "{e}"
         );
+    }
+
+    #[test]
+    fn ragged_rows_and_bad_cells_name_their_line() {
+        let e = error("time,u,y\n\n0,1,2\n1,2\n", &["u"]);
+        assert_eq!(
+            e,
+            "d.csv: line 4: 2 fields, the header has 3 (every row needs one field per column)"
+        );
+        let e = error("time,u,y\n0,1,2\n1,2,3,4\n", &["y"]);
+        assert!(
+            e.starts_with("d.csv: line 3: 4 fields, the header has 3"),
+            "{e}"
+        );
+        let e = error("time,u\n0,1\n0.1,x\n", &["u"]);
+        assert_eq!(e, "d.csv: line 3: column 2 (`u`): `x` is not a number");
+        let e = error("time,u\n0,1\n0.1,1x\n", &["u"]);
+        assert!(e.ends_with("`1x` is not a number"), "{e}");
+        let e = error("time,u\n0,nan\n", &["u"]);
+        assert!(e.ends_with("`nan` is not a finite number"), "{e}");
+        let e = error("time,u\n0,\"1\n", &["u"]);
+        assert!(
+            e.contains("line 2: a field opened with `\"` is not closed"),
+            "{e}"
+        );
+        assert!(
+            error("\n \n", &["u"])
+                .ends_with("the file is empty: expected a header row of column names")
+        );
+        let e = error("u,u\n1,2\n", &["u"]);
+        assert!(e.contains("stands twice (columns 1 and 2)"), "{e}");
+        // Unwanted columns are not parsed, but still counted.
+        assert_eq!(
+            read("a,b\nhello,1\n\"x,y\",2\n", &["b"]).expect("read"),
+            [vec![1.0, 2.0]]
+        );
+    }
+
+    #[test]
+    fn chunks_give_the_same_values_and_lines_as_one_pass() {
+        let mut text = String::from("time,u,y,label\n");
+        for k in 0..300_000 {
+            text.push_str(&format!(
+                "{},{},{:.6},row{k}\n",
+                k as f64 * 1e-3,
+                k % 2,
+                (k as f64).sin()
+            ));
+            if k % 7919 == 0 {
+                text.push_str(" \r\n"); // blank lines leave gaps at the ends of the parts
+            }
+        }
+        let c = csv(&text).expect("header");
+        assert!(
+            c.chunks(&c.bytes[c.body..]).len() > 1
+                || std::thread::available_parallelism().map_or(1, usize::from) == 1
+        );
+        let parallel = c.read(&[2, 0, 2]).expect("read");
+        assert_eq!(parallel[0].len(), 300_000);
+        assert_eq!(parallel[0], parallel[2]);
+        assert_eq!(parallel[1][299_999], 299.999);
+        let one = {
+            let mut cursor = Cursor {
+                bytes: &c.bytes[c.body..],
+                pos: 0,
+                line: 0,
+            };
+            let mut v = vec![vec![0.0; 300_000]; 2];
+            let [a, b] = &mut v[..] else { unreachable!() };
+            let n =
+                rows(&mut cursor, &[Some(1), None, Some(0), None], 4, vec![a, b]).expect("rows");
+            assert_eq!(n, 300_000);
+            v
+        };
+        assert_eq!(one, parallel[..2]);
+        // An error deep in a later chunk names its line in the file.
+        assert_eq!(parallel[1][250_000], 250.0);
+        let bad = text.replacen("row250000", "row250000,extra", 1);
+        let e = csv(&bad).expect("header").read(&[1]).expect_err("ragged");
+        let line = 250_002 + 250_000 / 7919 + 1;
+        assert!(
+            e.to_string().contains(&format!("line {line}: 5 fields")),
+            "{e}"
+        );
+        assert_eq!(csv(&text).expect("header").line_of_row(250_000), Some(line));
     }
 }

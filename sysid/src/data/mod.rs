@@ -182,36 +182,62 @@ pub fn unit_range(x: &[f64]) -> Scaling {
     }
 }
 
-/// The input and output columns of a CSV file as a data set, optionally only the rows with
-/// `time` in `[from, to]` (when the file has a `time` column).
+/// The input and output columns of a CSV file as a data set. Only these columns (and `time`)
+/// are parsed: the others may hold anything. When the file has a `time` column, time must
+/// increase from row to row (an error names the line where it does not), and `window` keeps
+/// only the rows with time in `[from, to]` (a window without a `time` column is an error).
 pub fn from_csv(
     path: &std::path::Path,
     input: &str,
     output: &str,
     window: (Option<f64>, Option<f64>),
 ) -> Result<Dataset, DataError> {
-    let table = csv::read(path).map_err(|e| DataError(e.to_string()))?;
-    let u = table.column(input).map_err(|e| DataError(e.to_string()))?;
-    let y = table.column(output).map_err(|e| DataError(e.to_string()))?;
-    let keep: Vec<usize> = match (table.column("time"), window) {
-        (Ok(time), (from, to)) if from.is_some() || to.is_some() => (0..time.len())
-            .filter(|&i| {
-                from.is_none_or(|f| time[i] >= f - 1e-9) && to.is_none_or(|t| time[i] <= t + 1e-9)
-            })
-            .collect(),
-        (Err(_), (Some(_), _) | (_, Some(_))) => {
+    let text = |e: csv::CsvError| DataError(e.to_string());
+    let file = csv::Csv::open(path).map_err(text)?;
+    let mut columns = vec![
+        file.column(input).map_err(text)?,
+        file.column(output).map_err(text)?,
+    ];
+    let time = file.find("time");
+    if time.is_none() && (window.0.is_some() || window.1.is_some()) {
+        return Err(DataError(format!(
+            "{}: a time window needs a `time` column; the columns are {}",
+            path.display(),
+            file.names().join(", ")
+        )));
+    }
+    columns.extend(time);
+    let mut values = file.read(&columns).map_err(text)?;
+    let mut keep = 0..values[0].len();
+    if time.is_some() {
+        let t = &values[2];
+        // Values are finite (the reader refuses others): `<=` is the whole story.
+        if let Some(i) = (1..t.len()).find(|&i| t[i] <= t[i - 1]) {
+            let line = |row: usize| file.line_of_row(row).unwrap_or(0);
             return Err(DataError(format!(
-                "{}: a time window needs a `time` column",
-                path.display()
+                "{}: line {}: time {} does not increase (line {} has {}): the rows must be in \
+                 time order, one sample each",
+                path.display(),
+                line(i),
+                t[i],
+                line(i - 1),
+                t[i - 1]
             )));
         }
-        _ => (0..u.len()).collect(),
+        let (from, to) = window;
+        let start = from.map_or(0, |f| t.partition_point(|&v| v < f - 1e-9));
+        let end = to.map_or(t.len(), |e| t.partition_point(|&v| v <= e + 1e-9));
+        keep = start..end.max(start);
+    }
+    values.truncate(2);
+    let y = values.pop().unwrap_or_default();
+    let u = values.pop().unwrap_or_default();
+    let cut = |mut v: Vec<f64>| {
+        v.truncate(keep.end);
+        v.drain(..keep.start);
+        v
     };
-    Dataset::new(
-        keep.iter().map(|&i| u[i]).collect(),
-        keep.iter().map(|&i| y[i]).collect(),
-    )
-    .map_err(|e| DataError(format!("{}: {}", path.display(), e.0)))
+    Dataset::new(cut(u), cut(y)).map_err(|e| DataError(format!("{}: {}", path.display(), e.0)))
 }
 
 #[cfg(test)]
@@ -238,5 +264,40 @@ mod tests {
             (-1.0, 1.0, 4.0)
         );
         assert!(Dataset::new(vec![1.0], vec![f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn csv_files_as_users_have_them() {
+        let dir = tempfile::tempdir().expect("dir");
+        let path = dir.path().join("rig.csv");
+        let write = |text: &str| std::fs::write(&path, text).expect("write");
+        write(
+            "\u{feff}\"time\",\"u\",\"y\",split,note\r\n0,1,0.5,train,a\r\n0.1,0,1,train,\"b, c\"\r\n\
+             \r\n0.2,1,2,test,\r\n",
+        );
+        let d = from_csv(&path, "u", "y", (None, None)).expect("read");
+        assert_eq!((d.u, d.y), (vec![1.0, 0.0, 1.0], vec![0.5, 1.0, 2.0]));
+        let d = from_csv(&path, "u", "y", (Some(0.1), Some(0.2))).expect("window");
+        assert_eq!(d.u, [0.0, 1.0]);
+        write("time,u,y\n0,1,2\n0.1,1,2\n0.1,1,2\n");
+        let e = from_csv(&path, "u", "y", (None, None)).expect_err("time");
+        assert!(
+            e.0.ends_with(
+                "rig.csv: line 4: time 0.1 does not increase (line 3 has 0.1): the rows \
+                           must be in time order, one sample each"
+            ),
+            "{e}"
+        );
+        write("u,y\n1,2\n3,4\n");
+        assert_eq!(
+            from_csv(&path, "u", "y", (None, None)).expect("no time").y,
+            [2.0, 4.0]
+        );
+        assert!(
+            from_csv(&path, "u", "y", (Some(1.0), None))
+                .expect_err("window")
+                .0
+                .contains("a time window needs a `time` column")
+        );
     }
 }
