@@ -74,7 +74,7 @@ const MAX_CHUNKS: usize = 8;
 impl Csv {
     /// Reads the file and its header (the first non-blank line).
     pub fn open(path: &Path) -> Result<Csv, CsvError> {
-        let bytes = std::fs::read(path).map_err(|source| CsvError::Io {
+        let bytes = read_file(path).map_err(|source| CsvError::Io {
             path: path.to_owned(),
             source,
         })?;
@@ -296,6 +296,37 @@ impl Csv {
             message: message.into(),
         }
     }
+}
+
+/// The whole file; a large one is read in parts on all cores at once (the copy from the page
+/// cache and the first touch of the buffer are most of the cost of reading it).
+fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileExt;
+        let file = std::fs::File::open(path)?;
+        let len = usize::try_from(file.metadata()?.len()).unwrap_or(usize::MAX);
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let parts = cores.min(MAX_CHUNKS).min(len / PARALLEL_BYTES);
+        if parts > 1 {
+            let mut bytes = vec![0u8; len];
+            let step = len.div_ceil(parts);
+            let jobs: Vec<(u64, &mut [u8])> = bytes
+                .chunks_mut(step)
+                .enumerate()
+                .map(|(k, part)| ((k * step) as u64, part))
+                .collect();
+            in_parallel_mut(jobs, |(at, part)| file.read_exact_at(part, at))
+                .into_iter()
+                .collect::<std::io::Result<()>>()?;
+            // A file that grew meanwhile is read on to its end; one that shrank fails above.
+            let mut f = &file;
+            std::io::Seek::seek(&mut f, std::io::SeekFrom::Start(len as u64))?;
+            std::io::Read::read_to_end(&mut f, &mut bytes)?;
+            return Ok(bytes);
+        }
+    }
+    std::fs::read(path)
 }
 
 /// `f` of every item, the first on this thread and the others on threads of their own.
@@ -620,6 +651,58 @@ fn rows(
     }
 }
 
+/// Powers of ten that f64 holds exactly.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A plain decimal `[+-]digits[.digits]` (no exponent) at the start of `b` whose digits, as an
+/// integer, are at most 2^53 and whose fraction has at most 22 digits, and the bytes it took:
+/// then `digits / 10^fraction` is two exact f64 values and one correctly rounded division
+/// (Clinger's fast path), the value fast-float2 would give. Anything else: `None`.
+#[inline]
+fn plain_decimal(b: &[u8]) -> Option<(f64, usize)> {
+    let mut p = 0;
+    let negative = match b.first() {
+        Some(b'-') => {
+            p = 1;
+            true
+        }
+        Some(b'+') => {
+            p = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut m: u64 = 0;
+    let mut digits = 0usize;
+    while let Some(d) = b.get(p).map(|c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        digits += 1;
+        p += 1;
+    }
+    let mut fraction = 0usize;
+    if b.get(p) == Some(&b'.') {
+        p += 1;
+        while let Some(d) = b.get(p).map(|c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            fraction += 1;
+            p += 1;
+        }
+    }
+    // 19 digits cannot wrap a u64; an exponent or too many digits go the general way.
+    let total = digits + fraction;
+    if total == 0 || total > 19 || m > 1 << 53 || fraction > 22 {
+        return None;
+    }
+    if matches!(b.get(p), Some(b'e' | b'E')) {
+        return None;
+    }
+    let v = m as f64 / POW10[fraction];
+    Some((if negative { -v } else { v }, p))
+}
+
 /// The number in the field at the cursor (column `column`), and whether the field ended its
 /// record.
 #[inline]
@@ -630,7 +713,9 @@ fn number(cursor: &mut Cursor, column: usize) -> Result<(f64, bool), FaultKind> 
         p += 1;
     }
     // Fast path: a number right there, then spaces and the separator.
-    if let Ok((v, n)) = fast_float2::parse_partial::<f64, _>(&b[p..]) {
+    if let Some((v, n)) =
+        plain_decimal(&b[p..]).or_else(|| fast_float2::parse_partial::<f64, _>(&b[p..]).ok())
+    {
         let mut q = p + n;
         while q < b.len() && (is_space(b[q]) || b[q] == b'\r') {
             q += 1;
@@ -756,6 +841,55 @@ mod tests {
             read("a,b\nhello,1\n\"x,y\",2\n", &["b"]).expect("read"),
             [vec![1.0, 2.0]]
         );
+    }
+
+    #[test]
+    fn the_plain_decimal_fast_path_equals_fast_float() {
+        let mut rng = airmotor_rng::SplitMix64::new(3);
+        let mut texts: Vec<String> = [
+            "0",
+            "-0",
+            "-0.0",
+            "+1",
+            "1.",
+            ".5",
+            "007.250",
+            "9007199254740992",
+            "9007199254740993",
+            "0.1",
+            "123456.789012345678",
+            "1e5",
+            "-1.5E-3",
+            "12345678901234567890",
+            "0.0000000000000000000001",
+            "3.14159265358979",
+            "-",
+            ".",
+            "+.",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for _ in 0..20_000 {
+            let digits = 1 + rng.below(18);
+            let m = rng.next_u64() % 10u64.pow(digits as u32);
+            let f = rng.below(digits + 1);
+            let text = format!("{m:0digits$}");
+            texts.push(format!("{}.{}", &text[..digits - f], &text[digits - f..]));
+        }
+        for t in &texts {
+            let ours = plain_decimal(t.as_bytes());
+            let theirs = fast_float2::parse_partial::<f64, _>(t.as_bytes()).ok();
+            if let Some((v, n)) = ours {
+                let (w, k) = theirs.expect(t);
+                assert_eq!((v.to_bits(), n), (w.to_bits(), k), "{t}");
+                assert_eq!(v.to_bits(), t.parse::<f64>().expect(t).to_bits(), "{t}");
+            }
+        }
+        assert!(
+            plain_decimal(b"1e5").is_none() && plain_decimal(b"12345678901234567890").is_none()
+        );
+        assert_eq!(plain_decimal(b"-2.50,x"), Some((-2.5, 5)));
     }
 
     #[test]

@@ -181,7 +181,12 @@ pub fn run_with(
     } else {
         (Scaling::IDENTITY, Scaling::IDENTITY)
     };
-    let scaled = estimation.scaled(input_scaling, output_scaling);
+    // Without scaling the estimation set is used as it is (no copy of a long record).
+    let scaled = if (input_scaling, output_scaling) == (Scaling::IDENTITY, Scaling::IDENTITY) {
+        std::borrow::Cow::Borrowed(&estimation)
+    } else {
+        std::borrow::Cow::Owned(estimation.scaled(input_scaling, output_scaling))
+    };
     let mut models = Vec::new();
     let mut order_selection = Vec::new();
     for spec in specs {
