@@ -1,10 +1,10 @@
 """The whole command `airmotor identify` with one ARX model on a 1e6-row, ~33 MB CSV file, next
 to pandas + numpy doing the same reading and least squares on the same file.
 
-The file (generated, never committed): columns ``time,u,y,split`` - a PRBS input, the output of
-the ARX system y(t) = 1.5 y(t-1) - 0.7 y(t-2) + u(t-1) + 0.5 u(t-2) + e(t), and a text column
-(``train`` / ``test``) that nobody asks for. ``--numeric`` leaves the text column out (for a
-binary that cannot skip text columns).
+The files (generated under ``--dir``, never committed): ``csv_1e6_numeric.csv`` with columns
+``time,u,y`` - a PRBS input and the output of the ARX system y(t) = 1.5 y(t-1) - 0.7 y(t-2) +
+u(t-1) + 0.5 u(t-2) + e(t) - and ``csv_1e6.csv``, the same with a text column ``split``
+(``train`` / ``test``) that nobody asks for. A binary that refuses a file is recorded as such.
 
 Timed (medians of ``--runs`` runs each, wall clock):
 - each ``--bin LABEL=PATH``: ``PATH identify FILE --input u --output y --model
@@ -14,8 +14,8 @@ Timed (medians of ``--runs`` runs each, wall clock):
   and estimation only: less than the command does), for the C and the pyarrow engines when
   pyarrow is installed.
 
-Usage: ``python benches/csv_identify.py [--rows N] [--file PATH] [--numeric] [--runs R]
---bin before=PATH --bin after=PATH [--json OUT] [--section BENCHMARKS.md]``
+Usage: ``python benches/csv_identify.py [--rows N] [--dir DIR] [--runs R] --bin before=PATH
+--bin after=PATH [--json OUT] [--section BENCHMARKS.md]``
 """
 
 from __future__ import annotations
@@ -113,31 +113,40 @@ def section(result: dict) -> list[str]:
         HEADING,
         "",
         f"The whole command `airmotor identify FILE --input u --output y --model {MODEL}` (read,",
-        "split, estimate, validate both halves, correlation tests, print) on the file",
-        f"`benches/csv_identify.py` generates: {result['rows']:,} rows, {result['bytes'] / 1e6:.1f} MB,"
-        + (" columns `time,u,y`." if result["numeric"] else " columns `time,u,y,split` (the last one text, not asked for)."),
-        "Wall-clock medians of "
-        + f"{result['runs']} runs each, the file in the page cache; pandas + numpy in one process do",
-        "only the reading (`read_csv(usecols=[\"u\", \"y\"])`) and the ARX least squares.",
+        "split, estimate, validate both halves, correlation tests, print) on the files",
+        "`benches/csv_identify.py` generates (never committed): "
+        + "; ".join(
+            f"`{f['name']}`, {f['rows']:,} rows, {f['bytes'] / 1e6:.1f} MB, columns `{f['header']}`"
+            for f in result["files"]
+        )
+        + ". Wall-clock medians and minima of "
+        + f"{result['runs']} runs each and the median CPU time (user + system, all threads), the",
+        "file in the page cache; pandas + numpy in one process do only the reading",
+        "(`read_csv(usecols=[\"u\", \"y\"])`) and the ARX least squares.",
         "",
-        "| what | median wall clock | min | median CPU (all threads) |",
-        "| --- | ---: | ---: | ---: |",
+        "| file | what | median wall clock | min | median CPU |",
+        "| --- | --- | ---: | ---: | ---: |",
     ]
-    for label, r in result["bins"].items():
-        lines.append(
-            f"| `airmotor identify`, {label} | {r['median_s'] * 1e3:.0f} ms | {r['min_s'] * 1e3:.0f} ms | "
-            f"{r['cpu_median_s'] * 1e3:.0f} ms |"
-        )
-    for r in result["pandas"]:
-        lines.append(
-            f"| pandas {result['pandas_version']} (`engine=\"{r['engine']}\"`) + numpy lstsq | "
-            f"{r['median_s'] * 1e3:.0f} ms | {r['min_s'] * 1e3:.0f} ms | {r['cpu_median_s'] * 1e3:.0f} ms |"
-        )
+    for f in result["files"]:
+        for label, r in f["bins"].items():
+            if "refused" in r:
+                lines.append(f"| `{f['name']}` | `airmotor identify`, {label} | refused: {r['refused']} | | |")
+                continue
+            lines.append(
+                f"| `{f['name']}` | `airmotor identify`, {label} | {r['median_s'] * 1e3:.0f} ms | "
+                f"{r['min_s'] * 1e3:.0f} ms | {r['cpu_median_s'] * 1e3:.0f} ms |"
+            )
+        for r in f["pandas"]:
+            lines.append(
+                f"| `{f['name']}` | pandas {result['pandas_version']} (`engine=\"{r['engine']}\"`) + numpy lstsq | "
+                f"{r['median_s'] * 1e3:.0f} ms | {r['min_s'] * 1e3:.0f} ms | {r['cpu_median_s'] * 1e3:.0f} ms |"
+            )
     lines += [
         "",
         f"Commit `{result['commit']}`; {m['machine']}, {m['cpus']} CPUs, {m['os']}; load average at the "
-        f"start {m['load_average_start']}, at the end {m['load_average_end']} (the machine is shared: "
-        "the figures are noisy). Goal: at most 100 ms for the command.",
+        f"start {m['load_average_start']}, at the end {m['load_average_end']} (1, 5, 15 min; the machine "
+        "is shared with other builds, so the wall clock waits for a core: the CPU column is the steadier "
+        "figure). Goal: at most 100 ms for the command.",
         "",
         "Reproduce: `cargo build --release -p airmotor-runner && .venv/bin/python "
         "benches/csv_identify.py --bin after=target/release/airmotor --section BENCHMARKS.md`.",
@@ -146,11 +155,32 @@ def section(result: dict) -> list[str]:
     return lines
 
 
+def measure(path: Path, bins: list[str], runs: int, engines: list[str]) -> dict:
+    """Every binary and pandas on one file."""
+    header = path.open().readline().strip()
+    out = {
+        "name": path.name,
+        "header": header,
+        "rows": sum(1 for _ in path.open()) - 1,
+        "bytes": path.stat().st_size,
+        "bins": {},
+        "pandas": [pandas_numpy(path, runs, e) for e in engines],
+    }
+    for spec in bins:
+        label, _, binary = spec.partition("=")
+        run = [binary, "identify", str(path), "--input", "u", "--output", "y", "--model", MODEL]
+        first = subprocess.run(run, capture_output=True, text=True)  # also warms the page cache
+        if first.returncode != 0:
+            out["bins"][label] = {"refused": (first.stderr.strip().splitlines() or ["?"])[-1][:120]}
+            continue
+        out["bins"][label] = median_wall(run, runs)
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--rows", type=int, default=1_000_000)
-    parser.add_argument("--file", type=Path, default=ROOT / "target" / "bench" / "csv_1e6.csv")
-    parser.add_argument("--numeric", action="store_true", help="no text column")
+    parser.add_argument("--dir", type=Path, default=ROOT / "target" / "bench")
     parser.add_argument("--runs", type=int, default=7)
     parser.add_argument("--bin", action="append", default=[], metavar="LABEL=PATH")
     parser.add_argument("--json", type=Path)
@@ -158,17 +188,12 @@ def main() -> None:
     args = parser.parse_args()
 
     load_start = load_average()
-    if not args.file.is_file():
-        generate(args.file, args.rows, args.numeric)
-    header = args.file.open().readline().strip()
-    numeric = "split" not in header.split(",")
-    rows = sum(1 for _ in args.file.open()) - 1
-    bins = {}
-    for spec in args.bin:
-        label, _, path = spec.partition("=")
-        run = [path, "identify", str(args.file), "--input", "u", "--output", "y", "--model", MODEL]
-        subprocess.run(run, check=True, stdout=subprocess.DEVNULL)  # warm the page cache
-        bins[label] = median_wall(run, args.runs)
+    files = []
+    for name, numeric in (("csv_1e6_numeric.csv", True), ("csv_1e6.csv", False)):
+        path = args.dir / name
+        if not path.is_file():
+            generate(path, args.rows, numeric)
+        files.append(path)
     import pandas as pd
 
     engines = ["c"]
@@ -179,12 +204,8 @@ def main() -> None:
     except ImportError:
         pass
     result = {
-        "rows": rows,
-        "bytes": args.file.stat().st_size,
-        "numeric": numeric,
         "runs": args.runs,
-        "bins": bins,
-        "pandas": [pandas_numpy(args.file, args.runs, e) for e in engines],
+        "files": [measure(f, args.bin, args.runs, engines) for f in files],
         "pandas_version": pd.__version__,
         "commit": command("git", "rev-parse", "--short", "HEAD"),
         "machine": machine(load_start),

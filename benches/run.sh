@@ -8,7 +8,9 @@
 # benches/peers_identify.py and peers_validate.py time numpy on the same jobs, and
 # benches/report_identify.py appends its section. Then the nonlinear identification part: criterion runs sysid/benches/narx_ols.rs, narx_anfis.rs and
 # narx_grnn_mlp.rs, benches/peers_narx.py times the Python peers (SysIdentPy, anfis-toolbox,
-# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section last.
+# numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section. Last,
+# benches/csv_identify.py times the whole `airmotor identify` command on a generated 1e6-row CSV
+# next to pandas + numpy and writes its section.
 # Needs .venv (created by scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -48,3 +50,5 @@ done
 .venv/bin/python benches/peers_narx.py --json "$TARGET/bench/peers_narx.json"
 .venv/bin/python benches/report_narx.py --peers "$TARGET/bench/peers_narx.json" \
     --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$NARX_LOAD"
+.venv/bin/python benches/csv_identify.py --bin "this build=$TARGET/release/airmotor" \
+    --section BENCHMARKS.md
