@@ -17,6 +17,8 @@
 //! line ends and parsed on all cores. Results do not depend on the number of chunks.
 
 use crate::util::names::did_you_mean;
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -51,11 +53,16 @@ pub enum CsvError {
     },
 }
 
-/// A CSV file read into memory, its header parsed; [`Csv::read`] parses the columns asked for.
-#[derive(Debug, Clone)]
+/// A CSV file opened for reading, its header parsed; [`Csv::read`] parses the columns asked
+/// for. A small file is held in memory; a large one is read in blocks when its columns are
+/// asked for.
+#[derive(Debug)]
 pub struct Csv {
     path: PathBuf,
+    /// The whole file, or (when `file` is set) its first bytes, the header among them.
     bytes: Vec<u8>,
+    /// A large file, streamed by [`Csv::read`], and its length.
+    file: Option<(File, u64)>,
     /// Where the data rows start (after the header's line end).
     body: usize,
     /// The line the data rows start on.
@@ -71,14 +78,111 @@ const PARALLEL_BYTES: usize = 1 << 22;
 /// The most chunks a file is cut into.
 const MAX_CHUNKS: usize = 8;
 
+/// What a streaming reader reads at a time (the buffer stays in the cache; a file read whole
+/// would cost a first touch of every page of its buffer).
+const BLOCK: usize = 1 << 20;
+
+/// What [`Csv::open`] reads first to find the header (more if the header is longer).
+const HEAD: usize = 1 << 16;
+
+/// The header as found in the first bytes of a file.
+struct Header {
+    names: Vec<String>,
+    header_line: usize,
+    body: usize,
+    body_line: usize,
+}
+
+/// Parses the header at the start of `bytes`; `Ok(None)` when `bytes` ends before the header
+/// does but is not the whole file (`whole` false).
+fn header(bytes: &[u8], whole: bool) -> Result<Option<Header>, (usize, String)> {
+    let start = if bytes.starts_with(b"\xEF\xBB\xBF") {
+        3
+    } else {
+        0
+    };
+    let mut cursor = Cursor {
+        bytes,
+        pos: start,
+        line: 1,
+    };
+    cursor.skip_blank_lines();
+    if cursor.at_end() {
+        return if whole {
+            Err((
+                cursor.line,
+                "the file is empty: expected a header row of column names".into(),
+            ))
+        } else {
+            Ok(None)
+        };
+    }
+    let header_line = cursor.line;
+    let mut names = Vec::new();
+    let parsed = cursor.record(|_, field| {
+        names.push(field.text().into_owned());
+        Ok(())
+    });
+    match parsed {
+        // Ran off the end of what was read: more is needed (or the file really ends there).
+        Ok(()) if cursor.pos > bytes.len() && !whole => Ok(None),
+        Err(_) if !whole => Ok(None),
+        Err(e) => Err((e.line, e.message)),
+        Ok(()) => Ok(Some(Header {
+            names,
+            header_line,
+            body: cursor.pos.min(bytes.len()),
+            body_line: cursor.line,
+        })),
+    }
+}
+
 impl Csv {
-    /// Reads the file and its header (the first non-blank line).
+    /// Opens the file and reads its header (the first non-blank line).
     pub fn open(path: &Path) -> Result<Csv, CsvError> {
-        let bytes = read_file(path).map_err(|source| CsvError::Io {
+        let io = |source| CsvError::Io {
             path: path.to_owned(),
             source,
-        })?;
-        Csv::from_bytes(path, bytes)
+        };
+        let file = File::open(path).map_err(io)?;
+        let len = file.metadata().map_err(io)?.len();
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        // Streaming reads parts of the file from several threads at once (positioned reads).
+        if !cfg!(unix) || cores < 2 || len < 2 * PARALLEL_BYTES as u64 {
+            let mut bytes = Vec::new();
+            (&file).read_to_end(&mut bytes).map_err(io)?;
+            return Csv::from_bytes(path, bytes);
+        }
+        let mut size = HEAD;
+        loop {
+            let bytes = read_at(
+                &file,
+                0,
+                size.min(usize::try_from(len).unwrap_or(usize::MAX)),
+            )
+            .map_err(io)?;
+            let whole = bytes.len() as u64 >= len;
+            let mut csv = Csv {
+                path: path.to_owned(),
+                bytes,
+                file: None,
+                body: 0,
+                body_line: 1,
+                header_line: 1,
+                names: Vec::new(),
+            };
+            match header(&csv.bytes, whole) {
+                Err((line, message)) => return Err(csv.line_error(line, message)),
+                Ok(None) => size = size.saturating_mul(4),
+                Ok(Some(h)) => {
+                    csv.set_header(h);
+                    if !whole {
+                        csv.file = Some((file, len));
+                    }
+                    return Ok(csv);
+                }
+            }
+        }
     }
 
     /// The same for a file's contents already in memory (`path` is for messages).
@@ -86,37 +190,27 @@ impl Csv {
         let mut csv = Csv {
             path: path.to_owned(),
             bytes,
+            file: None,
             body: 0,
             body_line: 1,
             header_line: 1,
             names: Vec::new(),
         };
-        let start = if csv.bytes.starts_with(b"\xEF\xBB\xBF") {
-            3
-        } else {
-            0
-        };
-        let mut cursor = Cursor {
-            bytes: &csv.bytes,
-            pos: start,
-            line: 1,
-        };
-        cursor.skip_blank_lines();
-        if cursor.at_end() {
-            return Err(csv.file_error("the file is empty: expected a header row of column names"));
+        match header(&csv.bytes, true) {
+            Ok(Some(h)) => {
+                csv.set_header(h);
+                Ok(csv)
+            }
+            Ok(None) => Err(csv.file_error("the header does not end")),
+            Err((line, message)) => Err(csv.line_error(line, message)),
         }
-        csv.header_line = cursor.line;
-        let mut names = Vec::new();
-        cursor
-            .record(|_, field| {
-                names.push(field.text().into_owned());
-                Ok(())
-            })
-            .map_err(|e| csv.line_error(e.line, e.message))?;
-        csv.body = cursor.pos;
-        csv.body_line = cursor.line;
-        csv.names = names;
-        Ok(csv)
+    }
+
+    fn set_header(&mut self, h: Header) {
+        self.names = h.names;
+        self.header_line = h.header_line;
+        self.body = h.body;
+        self.body_line = h.body_line;
     }
 
     /// The file.
@@ -177,17 +271,65 @@ impl Csv {
         for (k, &c) in columns.iter().enumerate() {
             slot[c].get_or_insert(k);
         }
-        let body = &self.bytes[self.body..];
-        let chunks = self.chunks(body);
-        // Each chunk writes its rows into its own part of the columns: at most one row per line
-        // end (and one for a last line without one), so the parts are sized by counting those.
+        let mut values = match &self.file {
+            None => self.read_memory(&self.bytes[self.body..], &slot, columns.len())?,
+            Some((file, len)) => match self.stream(file, *len, &slot, columns.len()) {
+                Err(Streamed::Quoted) => {
+                    // A quote may hide a line end in a field: the file in one piece, read
+                    // record by record.
+                    let all = self.whole()?;
+                    self.read_memory(&all[self.body..], &slot, columns.len())?
+                }
+                Err(Streamed::Io(source)) => {
+                    return Err(CsvError::Io {
+                        path: self.path.clone(),
+                        source,
+                    });
+                }
+                Err(Streamed::Wrong(e)) => return Err(e),
+                Ok(values) => values,
+            },
+        };
+        for (k, &c) in columns.iter().enumerate() {
+            if let Some(first) = slot[c].filter(|&f| f != k) {
+                values[k] = values[first].clone();
+            }
+        }
+        Ok(values)
+    }
+
+    /// The whole file in memory (what `bytes` is unless the file is streamed).
+    fn whole(&self) -> Result<std::borrow::Cow<'_, [u8]>, CsvError> {
+        match &self.file {
+            None => Ok(std::borrow::Cow::Borrowed(&self.bytes)),
+            Some((file, len)) => read_at(file, 0, usize::try_from(*len).unwrap_or(usize::MAX))
+                .map(std::borrow::Cow::Owned)
+                .map_err(|source| CsvError::Io {
+                    path: self.path.clone(),
+                    source,
+                }),
+        }
+    }
+
+    /// [`Csv::read`] of data rows held in memory (`body`): in chunks on all cores, each
+    /// writing into its own part of the columns.
+    fn read_memory(
+        &self,
+        body: &[u8],
+        slot: &[Option<usize>],
+        outputs: usize,
+    ) -> Result<Vec<Vec<f64>>, CsvError> {
+        let width = self.names.len();
+        let chunks = chunks(body);
+        // At most one row per line end (and one for a last line without one): the parts are
+        // sized by counting those.
         let bounds = in_parallel(&chunks, |r| {
             let c = &body[r.clone()];
             memchr::memchr_iter(b'\n', c).count()
                 + usize::from(c.last().is_some_and(|&b| b != b'\n'))
         });
         let total: usize = bounds.iter().sum();
-        let mut values: Vec<Vec<f64>> = (0..columns.len()).map(|_| vec![0.0; total]).collect();
+        let mut values: Vec<Vec<f64>> = (0..outputs).map(|_| vec![0.0; total]).collect();
         let mut parts: Vec<Vec<&mut [f64]>> = chunks.iter().map(|_| Vec::new()).collect();
         for column in values.iter_mut() {
             let mut rest = column.as_mut_slice();
@@ -198,13 +340,13 @@ impl Csv {
             }
         }
         let jobs: Vec<(Range<usize>, Vec<&mut [f64]>)> = chunks.into_iter().zip(parts).collect();
-        let results = in_parallel_mut(jobs, |(range, out)| {
+        let results = in_parallel_mut(jobs, |(range, mut out)| {
             let mut cursor = Cursor {
                 bytes: &body[..range.end],
                 pos: range.start,
                 line: 0,
             };
-            let rows = rows(&mut cursor, &slot, width, out);
+            let rows = rows(&mut cursor, slot, width, &mut out);
             (rows, cursor.line)
         });
         // Line numbers: each chunk counted its own from 0; the first error in file order wins.
@@ -231,9 +373,58 @@ impl Csv {
             }
             column.truncate(to);
         }
-        for (k, &c) in columns.iter().enumerate() {
-            if let Some(first) = slot[c].filter(|&f| f != k) {
-                values[k] = values[first].clone();
+        Ok(values)
+    }
+
+    /// [`Csv::read`] of a large file, streamed: the data rows cut into one part per core at
+    /// line starts, each read in blocks and parsed by its own thread; gives up on the first
+    /// quote character (a line end may then lie inside a field).
+    fn stream(
+        &self,
+        file: &File,
+        len: u64,
+        slot: &[Option<usize>],
+        outputs: usize,
+    ) -> Result<Vec<Vec<f64>>, Streamed> {
+        let width = self.names.len();
+        let body = self.body as u64;
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let n = cores
+            .min(MAX_CHUNKS)
+            .min(usize::try_from((len - body) / PARALLEL_BYTES as u64).unwrap_or(MAX_CHUNKS))
+            .max(1);
+        let mut cuts = vec![body];
+        for k in 1..n {
+            let at = body + (len - body) * k as u64 / n as u64;
+            let start = line_start(file, at.max(*cuts.last().unwrap_or(&body)), len)
+                .map_err(Streamed::Io)?;
+            cuts.push(start);
+        }
+        cuts.push(len);
+        let parts: Vec<Range<u64>> = cuts.windows(2).map(|w| w[0]..w[1]).collect();
+        let results = in_parallel(&parts, |range| {
+            stream_part(file, range.clone(), slot, width, outputs)
+        });
+        let mut line0 = self.body_line;
+        let mut values: Vec<Vec<f64>> = Vec::new();
+        for result in results {
+            let (part, lines) = match result {
+                Ok(done) => done,
+                Err(Part::Quoted) => return Err(Streamed::Quoted),
+                Err(Part::Io(e)) => return Err(Streamed::Io(e)),
+                Err(Part::Fault(fault)) => {
+                    return Err(Streamed::Wrong(
+                        self.line_error(line0 + fault.line, fault.describe(&self.names)),
+                    ));
+                }
+            };
+            line0 += lines;
+            if values.is_empty() {
+                values = part;
+            } else {
+                for (all, more) in values.iter_mut().zip(part) {
+                    all.extend_from_slice(&more);
+                }
             }
         }
         Ok(values)
@@ -242,8 +433,9 @@ impl Csv {
     /// The line data row `row` (0-based) starts on, for messages about a value found wrong
     /// after reading (e.g. time going back); `None` past the last row.
     pub fn line_of_row(&self, row: usize) -> Option<usize> {
+        let all = self.whole().ok()?;
         let mut cursor = Cursor {
-            bytes: &self.bytes,
+            bytes: &all,
             pos: self.body,
             line: self.body_line,
         };
@@ -259,27 +451,6 @@ impl Csv {
             cursor.record(|_, _| Ok(())).ok()?;
             k += 1;
         }
-    }
-
-    /// The body cut into chunks at line ends: one unless the body is large, the machine has
-    /// several cores and no quote character could put a line end inside a field.
-    fn chunks(&self, body: &[u8]) -> Vec<Range<usize>> {
-        let cores = std::thread::available_parallelism().map_or(1, usize::from);
-        let n = cores
-            .min(MAX_CHUNKS)
-            .min(body.len() / PARALLEL_BYTES)
-            .max(1);
-        if n == 1 || memchr::memchr(b'"', body).is_some() {
-            return std::iter::once(0..body.len()).collect();
-        }
-        let mut cuts = vec![0];
-        for k in 1..n {
-            let at = (body.len() * k / n).max(*cuts.last().unwrap_or(&0));
-            let end = memchr::memchr(b'\n', &body[at..]).map_or(body.len(), |i| at + i + 1);
-            cuts.push(end);
-        }
-        cuts.push(body.len());
-        cuts.windows(2).map(|w| w[0]..w[1]).collect()
     }
 
     fn line_error(&self, line: usize, message: String) -> CsvError {
@@ -298,35 +469,151 @@ impl Csv {
     }
 }
 
-/// The whole file; a large one is read in parts on all cores at once (the copy from the page
-/// cache and the first touch of the buffer are most of the cost of reading it).
-fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileExt;
-        let file = std::fs::File::open(path)?;
-        let len = usize::try_from(file.metadata()?.len()).unwrap_or(usize::MAX);
-        let cores = std::thread::available_parallelism().map_or(1, usize::from);
-        let parts = cores.min(MAX_CHUNKS).min(len / PARALLEL_BYTES);
-        if parts > 1 {
-            let mut bytes = vec![0u8; len];
-            let step = len.div_ceil(parts);
-            let jobs: Vec<(u64, &mut [u8])> = bytes
-                .chunks_mut(step)
-                .enumerate()
-                .map(|(k, part)| ((k * step) as u64, part))
-                .collect();
-            in_parallel_mut(jobs, |(at, part)| file.read_exact_at(part, at))
-                .into_iter()
-                .collect::<std::io::Result<()>>()?;
-            // A file that grew meanwhile is read on to its end; one that shrank fails above.
-            let mut f = &file;
-            std::io::Seek::seek(&mut f, std::io::SeekFrom::Start(len as u64))?;
-            std::io::Read::read_to_end(&mut f, &mut bytes)?;
-            return Ok(bytes);
-        }
+/// Why a streamed read stopped.
+enum Streamed {
+    /// A quote character: read the file whole instead.
+    Quoted,
+    /// The file could not be read.
+    Io(std::io::Error),
+    /// A row is wrong (said with its line).
+    Wrong(CsvError),
+}
+
+/// Why one streamed part stopped.
+enum Part {
+    Quoted,
+    Io(std::io::Error),
+    /// A row is wrong (its line counted from the part's start).
+    Fault(Fault),
+}
+
+/// Data rows held in memory cut into chunks at line ends: one unless they are large, the
+/// machine has several cores and no quote character could put a line end inside a field.
+fn chunks(body: &[u8]) -> Vec<Range<usize>> {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let n = cores
+        .min(MAX_CHUNKS)
+        .min(body.len() / PARALLEL_BYTES)
+        .max(1);
+    if n == 1 || memchr::memchr(b'"', body).is_some() {
+        return std::iter::once(0..body.len()).collect();
     }
-    std::fs::read(path)
+    let mut cuts = vec![0];
+    for k in 1..n {
+        let at = (body.len() * k / n).max(*cuts.last().unwrap_or(&0));
+        let end = memchr::memchr(b'\n', &body[at..]).map_or(body.len(), |i| at + i + 1);
+        cuts.push(end);
+    }
+    cuts.push(body.len());
+    cuts.windows(2).map(|w| w[0]..w[1]).collect()
+}
+
+/// Up to `n` bytes of `file` from `at` (fewer at its end).
+fn read_at(file: &File, at: u64, n: usize) -> std::io::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut f = file;
+    f.seek(SeekFrom::Start(at))?;
+    f.take(n as u64).read_to_end(&mut out)?;
+    Ok(out)
+}
+
+/// Fills `buf` from `file` at `at` without moving the file's position (so threads can share
+/// the file).
+#[cfg(unix)]
+fn read_exact_at(file: &File, buf: &mut [u8], at: u64) -> std::io::Result<()> {
+    std::os::unix::fs::FileExt::read_exact_at(file, buf, at)
+}
+
+/// Elsewhere files are never streamed (see [`Csv::open`]); this moves the position.
+#[cfg(not(unix))]
+fn read_exact_at(file: &File, buf: &mut [u8], at: u64) -> std::io::Result<()> {
+    let mut f = file;
+    f.seek(SeekFrom::Start(at))?;
+    f.read_exact(buf)
+}
+
+/// The first line start at or after `at` (`len` if none): just after the first line end at or
+/// after `at - 1`.
+fn line_start(file: &File, at: u64, len: u64) -> std::io::Result<u64> {
+    let mut from = at.saturating_sub(1);
+    while from < len {
+        let window = read_at(file, from, 1 << 12)?;
+        if window.is_empty() {
+            break;
+        }
+        if let Some(i) = memchr::memchr(b'\n', &window) {
+            return Ok(from + i as u64 + 1);
+        }
+        from += window.len() as u64;
+    }
+    Ok(len)
+}
+
+/// Parses the data rows in `range` of `file` (starting at a line start, ending at one or at
+/// the end of the file) block by block; its columns and the line ends it passed.
+fn stream_part(
+    file: &File,
+    range: Range<u64>,
+    slot: &[Option<usize>],
+    width: usize,
+    outputs: usize,
+) -> Result<(Vec<Vec<f64>>, usize), Part> {
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); outputs];
+    // buf[..filled] holds what is read and not yet parsed (a line carried over at its start).
+    let mut buf = vec![0u8; BLOCK];
+    let mut filled = 0;
+    let mut at = range.start;
+    let mut lines = 0;
+    let mut sized = false;
+    loop {
+        let want = usize::try_from(range.end - at)
+            .unwrap_or(usize::MAX)
+            .min(BLOCK);
+        if buf.len() < filled + want {
+            buf.resize(filled + want, 0); // a line longer than a block
+        }
+        read_exact_at(file, &mut buf[filled..filled + want], at).map_err(Part::Io)?;
+        if memchr::memchr(b'"', &buf[filled..filled + want]).is_some() {
+            return Err(Part::Quoted);
+        }
+        filled += want;
+        at += want as u64;
+        let last = at >= range.end;
+        let end = if last {
+            filled
+        } else {
+            match memchr::memrchr(b'\n', &buf[..filled]) {
+                Some(i) => i + 1,
+                None => continue, // a line longer than a block: read on
+            }
+        };
+        if !sized {
+            // The rows to expect, from the line length of the first block.
+            let per_line = end / memchr::memchr_iter(b'\n', &buf[..end]).count().max(1);
+            let expected = usize::try_from(range.end - range.start).unwrap_or(0) / per_line.max(1);
+            for v in values.iter_mut() {
+                v.reserve(expected + expected / 16 + 16);
+            }
+            sized = true;
+        }
+        let mut cursor = Cursor {
+            bytes: &buf[..end],
+            pos: 0,
+            line: 0,
+        };
+        rows(&mut cursor, slot, width, &mut values).map_err(|f| {
+            Part::Fault(Fault {
+                line: lines + f.line,
+                kind: f.kind,
+            })
+        })?;
+        lines += cursor.line;
+        if last {
+            return Ok((values, lines));
+        }
+        buf.copy_within(end..filled, 0);
+        filled -= end;
+    }
 }
 
 /// `f` of every item, the first on this thread and the others on threads of their own.
@@ -598,7 +885,7 @@ fn rows(
     cursor: &mut Cursor,
     slot: &[Option<usize>],
     width: usize,
-    mut values: Vec<&mut [f64]>,
+    values: &mut impl Sink,
 ) -> Result<usize, Fault> {
     let mut row = 0;
     loop {
@@ -614,7 +901,7 @@ fn rows(
             let end = match wanted {
                 Some(k) => {
                     let (value, end) = number(cursor, column).map_err(fault)?;
-                    values[k][row] = value;
+                    values.put(k, row, value);
                     end
                 }
                 None => {
@@ -701,6 +988,27 @@ fn plain_decimal(b: &[u8]) -> Option<(f64, usize)> {
     }
     let v = m as f64 / POW10[fraction];
     Some((if negative { -v } else { v }, p))
+}
+
+/// Where [`rows`] puts the values: row `row` of output `k`.
+trait Sink {
+    fn put(&mut self, k: usize, row: usize, value: f64);
+}
+
+/// Preallocated parts of the columns, written by row.
+impl Sink for Vec<&mut [f64]> {
+    #[inline]
+    fn put(&mut self, k: usize, row: usize, value: f64) {
+        self[k][row] = value;
+    }
+}
+
+/// Growing columns, appended to.
+impl Sink for Vec<Vec<f64>> {
+    #[inline]
+    fn put(&mut self, k: usize, _: usize, value: f64) {
+        self[k].push(value);
+    }
 }
 
 /// The number in the field at the cursor (column `column`), and whether the field ended its
@@ -893,7 +1201,7 @@ mod tests {
     }
 
     #[test]
-    fn chunks_give_the_same_values_and_lines_as_one_pass() {
+    fn chunks_and_streams_give_the_same_values_and_lines_as_one_pass() {
         let mut text = String::from("time,u,y,label\n");
         for k in 0..300_000 {
             text.push_str(&format!(
@@ -906,38 +1214,56 @@ mod tests {
                 text.push_str(" \r\n"); // blank lines leave gaps at the ends of the parts
             }
         }
+        let several = std::thread::available_parallelism().map_or(1, usize::from) > 1;
         let c = csv(&text).expect("header");
-        assert!(
-            c.chunks(&c.bytes[c.body..]).len() > 1
-                || std::thread::available_parallelism().map_or(1, usize::from) == 1
-        );
+        assert!(chunks(&c.bytes[c.body..]).len() > 1 || !several);
         let parallel = c.read(&[2, 0, 2]).expect("read");
         assert_eq!(parallel[0].len(), 300_000);
         assert_eq!(parallel[0], parallel[2]);
-        assert_eq!(parallel[1][299_999], 299.999);
+        assert_eq!(
+            (parallel[1][299_999], parallel[1][250_000]),
+            (299.999, 250.0)
+        );
         let one = {
             let mut cursor = Cursor {
                 bytes: &c.bytes[c.body..],
                 pos: 0,
                 line: 0,
             };
-            let mut v = vec![vec![0.0; 300_000]; 2];
-            let [a, b] = &mut v[..] else { unreachable!() };
-            let n =
-                rows(&mut cursor, &[Some(1), None, Some(0), None], 4, vec![a, b]).expect("rows");
+            let mut v: Vec<Vec<f64>> = vec![Vec::new(); 2];
+            let n = rows(&mut cursor, &[Some(1), None, Some(0), None], 4, &mut v).expect("rows");
             assert_eq!(n, 300_000);
             v
         };
         assert_eq!(one, parallel[..2]);
-        // An error deep in a later chunk names its line in the file.
-        assert_eq!(parallel[1][250_000], 250.0);
+        // The same file opened from disk is streamed in blocks: the same values.
+        let dir = tempfile::tempdir().expect("dir");
+        let path = dir.path().join("big.csv");
+        let open = |t: &str| {
+            std::fs::write(&path, t).expect("write");
+            Csv::open(&path).expect("open")
+        };
+        let streamed = open(&text);
+        assert!(streamed.file.is_some() || !several);
+        assert_eq!(streamed.read(&[2, 0, 2]).expect("read"), parallel);
+        // A quote anywhere: the file is read whole, record by record (a line end may be in a
+        // field).
+        let quoted = text.replacen("row7\n", "\"row\n7\"\n", 1);
+        let q = open(&quoted).read(&[2, 0, 2]).expect("read");
+        assert_eq!(q, parallel);
+        // An error deep in a later chunk or part names its line in the file.
         let bad = text.replacen("row250000", "row250000,extra", 1);
-        let e = csv(&bad).expect("header").read(&[1]).expect_err("ragged");
         let line = 250_002 + 250_000 / 7919 + 1;
-        assert!(
-            e.to_string().contains(&format!("line {line}: 5 fields")),
-            "{e}"
-        );
-        assert_eq!(csv(&text).expect("header").line_of_row(250_000), Some(line));
+        for e in [
+            csv(&bad).expect("header").read(&[1]).expect_err("ragged"),
+            open(&bad).read(&[1]).expect_err("ragged"),
+        ] {
+            assert!(
+                e.to_string().contains(&format!("line {line}: 5 fields")),
+                "{e}"
+            );
+        }
+        assert_eq!(c.line_of_row(250_000), Some(line));
+        assert_eq!(open(&text).line_of_row(250_000), Some(line));
     }
 }

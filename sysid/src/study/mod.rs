@@ -141,14 +141,10 @@ pub struct Report {
     pub order_selection: Vec<OrderTable>,
 }
 
-/// Fits of a model on one data set (raw units).
-fn fits(model: &dyn Predictor, data: &Dataset) -> SetReport {
-    let osa = model.predict(data, Mode::OneStep);
-    let mpo = model.predict(data, Mode::FreeRun);
-    SetReport {
-        osa: metrics(&data.y, &osa.yhat, &osa.used),
-        mpo: metrics(&data.y, &mpo.yhat, &mpo.used),
-    }
+/// The fit of one prediction of `data` (raw units).
+fn fit(model: &Identified, data: &Dataset, mode: Mode) -> Metrics {
+    let p = model.predict(data, mode);
+    metrics(&data.y, &p.yhat, &p.used)
 }
 
 /// Runs the study, quietly.
@@ -302,16 +298,38 @@ fn report_of(
     rls: Option<RlsReport>,
     training_seconds: f64,
 ) -> ModelReport {
-    let estimation_fit = fits(&model, estimation);
-    let test_fit = fits(&model, test);
-    let osa = model.predict(estimation, Mode::OneStep);
-    let residuals: Vec<f64> = estimation
-        .y
-        .iter()
-        .zip(&osa.yhat)
-        .map(|(y, p)| y - p)
-        .collect();
-    let report = correlation_tests(&estimation.u, &residuals, &osa.used, options.lags);
+    // The one-step residuals of the estimation set and their correlation tests on this thread,
+    // the three other fits on another: independent computations, the same numbers either way.
+    let ((osa, residuals, report), [estimation_mpo, test_osa, test_mpo]) =
+        std::thread::scope(|s| {
+            let others = s.spawn(|| {
+                [
+                    fit(&model, estimation, Mode::FreeRun),
+                    fit(&model, test, Mode::OneStep),
+                    fit(&model, test, Mode::FreeRun),
+                ]
+            });
+            let osa = model.predict(estimation, Mode::OneStep);
+            let residuals: Vec<f64> = estimation
+                .y
+                .iter()
+                .zip(&osa.yhat)
+                .map(|(y, p)| y - p)
+                .collect();
+            let report = correlation_tests(&estimation.u, &residuals, &osa.used, options.lags);
+            let others = others
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            ((osa, residuals, report), others)
+        });
+    let estimation_fit = SetReport {
+        osa: metrics(&estimation.y, &osa.yhat, &osa.used),
+        mpo: estimation_mpo,
+    };
+    let test_fit = SetReport {
+        osa: test_osa,
+        mpo: test_mpo,
+    };
     let (orders, lags, parameters, parameter_count, noise_variance, training) = match &model {
         Identified::Linear(m) => (
             Some(m.orders),
