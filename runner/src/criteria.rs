@@ -28,6 +28,9 @@ pub struct CriterionSpec {
     pub op: Option<String>,
     /// Bound for signal metrics.
     pub bound: Option<f64>,
+    /// For signal metrics: publishes the measured value as `metrics.<id>` in the summary, so
+    /// that later `check`s can compare two runs (`metrics.aw < 0.5 * metrics.plain`).
+    pub id: Option<String>,
 }
 
 /// The outcome of one criterion.
@@ -103,10 +106,9 @@ fn lookup<'a>(summary: &'a serde_json::Value, path: &str) -> Result<&'a serde_js
                     serde_json::Value::Object(map) => map.keys().cloned().collect(),
                     _ => vec![],
                 };
-                let hint =
-                    airmotor_sysid::util::names::closest(key, options.iter().map(String::as_str))
-                        .map(|c| format!(" (did you mean `{c}`?)"))
-                        .unwrap_or_default();
+                let hint = crate::suggest::closest(key, options.iter().map(String::as_str))
+                    .map(|c| format!(" (did you mean `{c}`?)"))
+                    .unwrap_or_default();
                 let at = if walked.is_empty() {
                     "the summary".to_owned()
                 } else {
