@@ -66,6 +66,10 @@ cargo xtask fmu
 step "cargo test --workspace --all-targets"
 cargo test --workspace --all-targets
 
+# --all-targets leaves out documentation tests: the libraries' examples run here.
+step "cargo test --doc -p airmotor-sysid -p airmotor-rng"
+cargo test --doc -p airmotor-sysid -p airmotor-rng
+
 step "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
