@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from report import ROOT, command, load_average, machine, write_section  # noqa: E402
+from report import ROOT, command, goal, load_average, machine, write_section  # noqa: E402
 
 HEADING = "## Reading CSV: `airmotor identify` on 1e6 rows"
 MODEL = "arx:na=2,nb=2,nk=1"
@@ -130,7 +130,8 @@ def section(result: dict) -> list[str]:
     for f in result["files"]:
         for label, r in f["bins"].items():
             if "refused" in r:
-                lines.append(f"| `{f['name']}` | `airmotor identify`, {label} | refused: {r['refused']} | | |")
+                why = r["refused"].split(f"{f['name']}: ", 1)[-1]
+                lines.append(f"| `{f['name']}` | `airmotor identify`, {label} | refused: {why} | | |")
                 continue
             lines.append(
                 f"| `{f['name']}` | `airmotor identify`, {label} | {r['median_s'] * 1e3:.0f} ms | "
@@ -146,7 +147,21 @@ def section(result: dict) -> list[str]:
         f"Commit `{result['commit']}`; {m['machine']}, {m['cpus']} CPUs, {m['os']}; load average at the "
         f"start {m['load_average_start']}, at the end {m['load_average_end']} (1, 5, 15 min; the machine "
         "is shared with other builds, so the wall clock waits for a core: the CPU column is the steadier "
-        "figure). Goal: at most 100 ms for the command.",
+        "figure).",
+        "",
+        "Goal: at most 100 ms for the command: "
+        + ", ".join(
+            f"{goal(r['median_s'] <= 0.1)} on `{f['name']}` ({label}, median)"
+            for f in result["files"]
+            for label, r in f["bins"].items()
+            if "refused" not in r and label == list(f["bins"])[-1]
+        )
+        + ". What the command spends its time on (perf on the numeric file, this machine): parsing",
+        "the three columns asked for (`time`, `u`, `y`) about 30 %, reading the file and the first",
+        "touch of new memory (kernel) about 30 %, the validation (four predictions, the correlation",
+        "tests, the metrics) about 25 %, the ARX least squares about 2 %. The reader parses in",
+        "place (fast-float2, and Clinger's exact fast path for plain decimals), streams the file in",
+        "1 MB blocks on each core, and skips the columns nobody asked for without converting them.",
         "",
         "Reproduce: `cargo build --release -p airmotor-runner && .venv/bin/python "
         "benches/csv_identify.py --bin after=target/release/airmotor --section BENCHMARKS.md`.",
