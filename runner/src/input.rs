@@ -1,4 +1,5 @@
-//! Input files of `airmotor simulate`, as fmusim and FMPy read them: a CSV with a header,
+//! Input files of `airmotor simulate`, as fmusim and FMPy read them, through the one CSV
+//! reader (`airmotor_sysid::data::csv`, which also takes quoted fields): a header,
 //! `time` first (non-decreasing; a repeated time is an event: the later row holds from it
 //! on), then one column per input. A cell holds a number, `true`/`false` for a Boolean, text
 //! for a String (quoted if it has commas), hex digits for a Binary, or, for an array input
@@ -6,6 +7,7 @@
 //! form). Continuous inputs are interpolated linearly, discrete ones and text held; before
 //! the first row the first row's value holds, after the last row the last one.
 
+use airmotor_sysid::data::csv::Csv;
 use std::path::Path;
 
 /// One column: its header name and its cells as text, one per row.
@@ -26,88 +28,47 @@ pub struct InputTable {
     pub columns: Vec<Column>,
 }
 
-/// Splits one CSV line into fields (double quotes around a field, `""` inside for a quote).
-fn split(line: &str) -> Result<Vec<String>, String> {
-    let mut fields = Vec::new();
-    let mut field = String::new();
-    let mut chars = line.chars().peekable();
-    let mut quoted = false;
-    while let Some(c) = chars.next() {
-        match (quoted, c) {
-            (true, '"') if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            (true, '"') => quoted = false,
-            (false, '"') if field.trim().is_empty() => {
-                field.clear();
-                quoted = true;
-            }
-            (false, ',') => fields.push(std::mem::take(&mut field)),
-            (_, c) => field.push(c),
-        }
-    }
-    if quoted {
-        return Err("a quoted field is not closed".into());
-    }
-    fields.push(field);
-    Ok(fields)
-}
-
 impl InputTable {
-    /// Reads the file; errors name the file and line.
+    /// Reads the file through the one CSV reader (`airmotor_sysid::data::csv`); errors name
+    /// the file and line.
     pub fn read(path: &Path) -> Result<InputTable, String> {
         let shown = path.display();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: {e}"))?;
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines
-            .next()
-            .ok_or_else(|| format!("{shown}: the file is empty; it needs a header"))?;
-        let names: Vec<String> = split(header)
-            .map_err(|e| format!("{shown}: line 1: {e}"))?
-            .into_iter()
-            .map(|n| n.trim().to_owned())
-            .collect();
+        let csv = Csv::open(path).map_err(|e| e.to_string())?;
+        let names = csv.names().to_vec();
         if names.first().map(String::as_str) != Some("time") {
-            return Err(format!("{shown}: line 1: the first column must be `time`"));
+            return Err(format!(
+                "{shown}: line {}: the first column must be `time`",
+                csv.header_line()
+            ));
         }
+        let all: Vec<usize> = (0..names.len()).collect();
+        let (rows, lines) = csv.read_text(&all).map_err(|e| e.to_string())?;
         let mut table = InputTable {
-            times: Vec::new(),
+            times: Vec::with_capacity(rows.len()),
             columns: names[1..]
                 .iter()
                 .map(|n| Column {
                     name: n.clone(),
-                    cells: Vec::new(),
+                    cells: Vec::with_capacity(rows.len()),
                 })
                 .collect(),
         };
-        for (i, line) in lines {
-            let at = i + 1;
-            let fields = split(line).map_err(|e| format!("{shown}: line {at}: {e}"))?;
-            if fields.len() != names.len() {
+        for (row, line) in rows.into_iter().zip(lines) {
+            let t: f64 = row[0]
+                .parse()
+                .ok()
+                .filter(|t: &f64| t.is_finite())
+                .ok_or_else(|| {
+                    format!("{shown}: line {line}: time `{}` is not a number", row[0])
+                })?;
+            if let Some(&previous) = table.times.last().filter(|&&p| t < p) {
                 return Err(format!(
-                    "{shown}: line {at}: {} fields, but the header has {} columns",
-                    fields.len(),
-                    names.len()
-                ));
-            }
-            let t: f64 = fields[0].trim().parse().map_err(|_| {
-                format!(
-                    "{shown}: line {at}: time `{}` is not a number",
-                    fields[0].trim()
-                )
-            })?;
-            if let Some(&previous) = table.times.last().filter(|&&p| t < p || !t.is_finite()) {
-                return Err(format!(
-                    "{shown}: line {at}: time {t} comes before the previous row's {previous}; times must not decrease"
+                    "{shown}: line {line}: time {t} comes before the previous row's {previous}; times must not decrease"
                 ));
             }
             table.times.push(t);
-            for (column, cell) in table.columns.iter_mut().zip(&fields[1..]) {
-                column.cells.push(cell.trim().to_owned());
+            for (column, cell) in table.columns.iter_mut().zip(row.into_iter().skip(1)) {
+                column.cells.push(cell);
             }
         }
         if table.times.is_empty() {

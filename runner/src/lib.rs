@@ -2,14 +2,13 @@
 //!
 //! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
 //! (imported FMUs, devices through the hardware adapter) stepped by the [`master`] -> [`record`]ed
-//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
+//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units;
+//! identification and validation are the `airmotor-sysid` crate.
 
 pub mod criteria;
-pub mod csv;
 pub mod design;
 #[cfg(feature = "hardware")]
 pub mod hardware;
-pub mod identify;
 pub mod import;
 pub mod input;
 pub mod master;
@@ -22,4 +21,3 @@ pub mod simulate;
 pub mod solver;
 pub mod suggest;
 pub mod unit;
-pub mod validate;

@@ -11,7 +11,7 @@ use crate::input::{InputTable, Series, row_at};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
 use crate::me::{MeStats, SolverOptions};
 use crate::record::CsvSink;
-use crate::scenario::closest;
+use crate::suggest::closest;
 use crate::unit::{Direction, FmuUnit, Port, Unit, UnitError, UnitOptions, Value, array_elements};
 use model_description::FmiVersion;
 use std::cell::Cell;
