@@ -1,5 +1,7 @@
-//! Test fixtures for FMU importers: three FMUs written in C, independent of this project's own
-//! models, packaged as `.fmu` archives, and broken variants of one of them.
+//! Test fixtures for FMU importers: FMUs written in C on one harness (`tests/c_fmus/`),
+//! independent of this project's own models, packaged as `.fmu` archives, and broken variants
+//! of one of them. [`c_fmu_names`] lists them all (`docs/import.md` says what each covers:
+//! every FMI 3 type, arrays, model exchange, resources, memory callbacks).
 //!
 //! * [`c_fmu`]`("Counter")`: FMI 2.0 co-simulation, `binaries/linux64/Counter.so`; see
 //!   [`counter`] for its variables.
