@@ -266,3 +266,31 @@ fn region_switches_are_bumpless_and_saturation_does_not_wind_up() {
         late_error * 100.0
     );
 }
+
+#[test]
+fn load_torque_is_signed_positive_against_forward_rotation() {
+    let fmu = load("AirMotor");
+    let speed = |command: f64, load: f64| {
+        let inputs = vec![
+            ("valve_command".to_owned(), command),
+            ("load_torque".to_owned(), load),
+        ];
+        let run = hold(&fmu, &[], inputs, 4.0, &["speed"]);
+        run.rows.last().expect("rows")[1]
+    };
+    let free = speed(1000.0, 0.0);
+    assert!(
+        speed(1000.0, 0.2) < free - 30.0,
+        "an opposing load slows it"
+    );
+    assert!(
+        speed(1000.0, -0.2) > free + 10.0,
+        "an assisting load speeds it up"
+    );
+    // No air: stiction holds a small load of either sign; a larger one turns the shaft
+    // the way it pushes (negative load: forward).
+    assert_eq!(speed(0.0, 0.3), 0.0);
+    assert_eq!(speed(0.0, -0.3), 0.0);
+    assert!(speed(0.0, -1.0) > 50.0);
+    assert!(speed(0.0, 1.0) < -50.0);
+}

@@ -287,6 +287,12 @@ pub struct Controller {
     switched: bool,
     /// Whether the loop is running (false at rest and after a direction change).
     running: bool,
+    /// Whether the last command sat on `command_min` or `command_max`.
+    #[serde(default)]
+    clamped: bool,
+    /// Whether the last update changed `clamped`.
+    #[serde(default)]
+    clamp_changed: bool,
 }
 
 impl Controller {
@@ -304,6 +310,8 @@ impl Controller {
             command: 0.0,
             switched: false,
             running: false,
+            clamped: false,
+            clamp_changed: false,
         })
     }
 
@@ -339,6 +347,8 @@ impl Controller {
             self.running = false;
             self.command = 0.0;
             self.switched = self.scheduler.update(&sched, 0.0) != previous;
+            self.clamp_changed = self.clamped;
+            self.clamped = false;
             return 0.0;
         }
 
@@ -381,6 +391,9 @@ impl Controller {
         self.u = [u, u1];
         self.running = true;
         self.command = sign * u;
+        let clamped = u >= p.command_max || u <= p.command_min;
+        self.clamp_changed = clamped != self.clamped;
+        self.clamped = clamped;
         self.command
     }
 
@@ -397,6 +410,12 @@ impl Controller {
     /// Whether the last update switched region (for `logEvents`).
     pub fn switched(&self) -> bool {
         self.switched
+    }
+
+    /// `Some(true)` when the last update started clamping the command at `command_min` /
+    /// `command_max`, `Some(false)` when it stopped, else `None` (for `logEvents`).
+    pub fn clamp_changed(&self) -> Option<bool> {
+        self.clamp_changed.then_some(self.clamped)
     }
 }
 
@@ -481,12 +500,16 @@ mod tests {
     fn stops_below_the_stop_speed_and_clamps_the_output() {
         let p = ControllerParams::default();
         let mut c = Controller::new(&p).expect("valid");
+        let mut changes = Vec::new();
         for _ in 0..500 {
             let u = c.update(5000.0, adc(0.0));
             assert!((p.command_min..=p.command_max).contains(&u), "{u}");
+            changes.extend(c.clamp_changed());
         }
         assert_eq!(c.command(), p.command_max);
+        assert_eq!(changes, [true], "clamping starts once and is reported once");
         assert_eq!(c.update(0.0, adc(100.0)), 0.0);
+        assert_eq!(c.clamp_changed(), Some(false), "stopping ends the clamping");
         assert_eq!(c.update(0.5, adc(100.0)), 0.0);
         // Non-finite inputs are not propagated.
         let u = c.update(f64::NAN, f64::NAN);

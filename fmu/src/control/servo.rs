@@ -2,7 +2,7 @@
 //! `ratio`-th point of the plant's internal grid (ratio = sample period / internal step).
 
 use super::controller::{Controller, ControllerParams};
-use crate::physics::plant::{Plant, PlantEvent, PlantInputs, PlantOutputs, PlantParams};
+use crate::physics::plant::{Plant, PlantEvents, PlantInputs, PlantOutputs, PlantParams};
 use serde::{Deserialize, Serialize};
 
 crate::param_set! {
@@ -79,14 +79,16 @@ impl Servo {
     }
 
     /// Advances by `h`; `grid_index` is `Some(k)` when the step starts on internal grid point k.
+    /// Returns whether the controller sampled, and the plant's events.
     pub fn step(
         &mut self,
         setpoint: f64,
         load_torque: f64,
         h: f64,
         grid_index: Option<u64>,
-    ) -> Option<PlantEvent> {
-        if grid_index.is_some_and(|k| self.samples_at(k)) {
+    ) -> (bool, PlantEvents) {
+        let sampled = grid_index.is_some_and(|k| self.samples_at(k));
+        if sampled {
             let adc = self.plant.outputs().adc_speed;
             self.controller.update(setpoint, adc);
         }
@@ -95,7 +97,7 @@ impl Servo {
             load_torque,
             supply_pressure: self.supply_pressure,
         };
-        self.plant.step(&inputs, h)
+        (sampled, self.plant.step(&inputs, h))
     }
 
     /// Plant outputs.

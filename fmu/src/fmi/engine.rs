@@ -156,12 +156,12 @@ impl<M: Model> Engine for Core<M> {
             let next = *start_time + (*grid + 1) as f64 * dt;
             let index = on_grid.then_some(*grid);
             if next <= t_end + tol {
-                events.extend(model.step(values, next - now, index));
+                model.step(values, next - now, index, events);
                 *grid += 1;
                 *on_grid = true;
                 now = next;
             } else {
-                events.extend(model.step(values, t_end - now, index));
+                model.step(values, t_end - now, index, events);
                 *on_grid = false;
                 now = t_end;
             }

@@ -34,7 +34,7 @@ fn build_spec() -> ModelSpec {
             .unit("count")
             .range(-4095.0, 4095.0),
         Variable::input("load_torque", 0.0)
-            .describe("External load torque opposing the rotation")
+            .describe("External load torque on the shaft: positive against forward rotation, negative assisting it")
             .unit("N.m"),
         Variable::input("supply_pressure", 4.5)
             .describe("Supply pressure after the regulator (gauge)")
@@ -93,13 +93,19 @@ impl Model for AirMotor {
         self.plant.internal_step()
     }
 
-    fn step(&mut self, values: &[f64], h: f64, _grid_index: Option<u64>) -> Option<&'static str> {
+    fn step(
+        &mut self,
+        values: &[f64],
+        h: f64,
+        _grid_index: Option<u64>,
+        events: &mut Vec<&'static str>,
+    ) {
         let inputs = PlantInputs {
             valve_command: values[VALVE_COMMAND],
             load_torque: values[LOAD_TORQUE],
             supply_pressure: values[SUPPLY_PRESSURE],
         };
-        self.plant.step(&inputs, h).map(event_message)
+        events.extend(self.plant.step(&inputs, h).iter().map(event_message));
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
@@ -119,6 +125,10 @@ pub(crate) fn event_message(event: PlantEvent) -> &'static str {
         PlantEvent::BreakAway => "rotor broke away from standstill",
         PlantEvent::Stuck => "rotor stuck at standstill",
         PlantEvent::Reversal => "H-bridge switched direction",
+        PlantEvent::DacClamped => "DAC clamped the command at dac_limit",
+        PlantEvent::DacInRange => "DAC command back inside dac_limit",
+        PlantEvent::ValveSaturated => "valve fully open: the pressure is limited by the supply",
+        PlantEvent::ValveUnsaturated => "valve pressure back below the supply",
     }
 }
 

@@ -2,6 +2,7 @@
 
 use super::Model;
 use super::air_motor::event_message;
+use super::speed_controller::controller_events;
 use super::units::{log_categories, units_for};
 use crate::control::controller::ControllerParams;
 use crate::control::servo::{Servo, ServoParams};
@@ -40,7 +41,7 @@ fn build_spec() -> ModelSpec {
             .describe("Speed set-point, signed (the sign selects the direction)")
             .unit("rev/min"),
         Variable::input("load_torque", 0.0)
-            .describe("External load torque opposing the rotation")
+            .describe("External load torque on the shaft: positive against forward rotation, negative assisting it")
             .unit("N.m"),
         Variable::output("speed")
             .describe("Shaft speed measured by the encoder, signed")
@@ -96,14 +97,20 @@ impl Model for AirMotorServo {
         self.servo.internal_step()
     }
 
-    fn step(&mut self, values: &[f64], h: f64, grid_index: Option<u64>) -> Option<&'static str> {
-        let event = self
-            .servo
-            .step(values[SETPOINT], values[LOAD_TORQUE], h, grid_index);
-        if self.servo.controller.switched() && grid_index.is_some() {
-            return Some("controller switched region");
+    fn step(
+        &mut self,
+        values: &[f64],
+        h: f64,
+        grid_index: Option<u64>,
+        events: &mut Vec<&'static str>,
+    ) {
+        let (sampled, plant) =
+            self.servo
+                .step(values[SETPOINT], values[LOAD_TORQUE], h, grid_index);
+        if sampled {
+            events.extend(controller_events(&self.servo.controller));
         }
-        event.map(event_message)
+        events.extend(plant.iter().map(event_message));
     }
 
     fn write_outputs(&self, values: &mut [f64]) {

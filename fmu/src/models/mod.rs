@@ -26,8 +26,14 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// The fixed internal step that `step` is called with (the last one of a doStep may be shorter).
     fn internal_step(&self) -> f64;
     /// Advances by `h`, reading inputs from `values`; `grid_index` is `Some(k)` when the step
-    /// starts on internal grid point k. Returns a message for `logEvents`, if any.
-    fn step(&mut self, values: &[f64], h: f64, grid_index: Option<u64>) -> Option<&'static str>;
+    /// starts on internal grid point k. Pushes a message for `logEvents` per event of the step.
+    fn step(
+        &mut self,
+        values: &[f64],
+        h: f64,
+        grid_index: Option<u64>,
+        events: &mut Vec<&'static str>,
+    );
     /// Writes the outputs into `values`.
     fn write_outputs(&self, values: &mut [f64]);
 }

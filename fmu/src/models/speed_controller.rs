@@ -71,21 +71,37 @@ impl Model for SpeedController {
         self.controller.sample_period()
     }
 
-    fn step(&mut self, values: &[f64], _h: f64, grid_index: Option<u64>) -> Option<&'static str> {
+    fn step(
+        &mut self,
+        values: &[f64],
+        _h: f64,
+        grid_index: Option<u64>,
+        events: &mut Vec<&'static str>,
+    ) {
         if grid_index.is_some() {
             self.controller
                 .update(values[SETPOINT], values[MEASURED_ADC]);
-            if self.controller.switched() {
-                return Some("controller switched region");
-            }
+            events.extend(controller_events(&self.controller));
         }
-        None
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
         values[VALVE_COMMAND] = self.controller.command();
         values[REGION] = f64::from(self.controller.region());
     }
+}
+
+/// The `logEvents` messages of the controller's last update.
+pub(crate) fn controller_events(c: &Controller) -> impl Iterator<Item = &'static str> {
+    let switched = c.switched().then_some("controller switched region");
+    let clamp = c.clamp_changed().map(|on| {
+        if on {
+            "controller output clamped at command_min/command_max: integral frozen"
+        } else {
+            "controller output back inside command_min/command_max"
+        }
+    });
+    switched.into_iter().chain(clamp)
 }
 
 #[cfg(test)]

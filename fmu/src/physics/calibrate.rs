@@ -48,18 +48,23 @@ fn bracket(lo: f64, f: &impl Fn(f64) -> f64) -> Option<f64> {
 }
 
 /// Steady-state gauge pressures (valve, forward port, reverse port), Pa, that hold the rotor at
-/// `speed_rpm` (>= 0, forward) against `load` (N.m); `None` if the exhaust or valve cannot
-/// pass the flow.
+/// `speed_rpm` (>= 0, forward) against `load` (N.m, positive against forward rotation, as in
+/// [`super::rotor`]); `None` if the exhaust or valve cannot pass the flow, or if the load
+/// alone turns the rotor faster than that (the air would have to brake it).
 pub fn steady_pressures(p: &PlantParams, speed_rpm: f64, load: f64) -> Option<(f64, f64, f64)> {
     let cfg = p.chamber_config();
     let rotor = p.rotor_config();
     let w = speed_rpm.max(0.0) / RPM_PER_RAD_S;
     let friction = if w > 0.0 {
-        rotor.resistance(w, load.max(0.0))
+        rotor.friction(w)
     } else {
-        rotor.coulomb + load.max(0.0)
+        rotor.coulomb
     };
-    let dp = friction / cfg.displacement;
+    let torque = friction + load;
+    if torque < 0.0 {
+        return None;
+    }
+    let dp = torque / cfg.displacement;
     let atm = cfg.ambient;
     // Exhaust side: what the motor carries must leave through the exhaust.
     let exhaust_gap = |pr: f64| cfg.exhaust.flow(pr + atm, atm) - cfg.motor_flow(pr + dp, pr, w);
@@ -155,6 +160,11 @@ mod tests {
         // A load needs more pressure for the same speed.
         let loaded = valve_pressure_for_speed(&p, 390.0, 0.2).expect("reachable");
         assert!(loaded > valve_pressure_for_speed(&p, 390.0, 0.0).unwrap_or(f64::INFINITY));
+        // An assisting load (negative) needs less; one that alone turns the rotor faster
+        // than asked cannot be held by forward pressure.
+        let assisted = valve_pressure_for_speed(&p, 390.0, -0.2).expect("reachable");
+        assert!(assisted < valve_pressure_for_speed(&p, 390.0, 0.0).unwrap_or(0.0));
+        assert_eq!(valve_pressure_for_speed(&p, 50.0, -5.0), None);
         assert_eq!(speed_for_valve_pressure(&p, 0.1, 0.0), 0.0);
     }
 

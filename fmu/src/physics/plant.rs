@@ -286,7 +286,8 @@ impl PlantParams {
 pub struct PlantInputs {
     /// Signed DAC command, counts (sign: direction).
     pub valve_command: f64,
-    /// External load torque opposing rotation, N.m.
+    /// External load torque on the shaft, N.m: positive against forward rotation, negative
+    /// assisting it (the convention of [`super::rotor`]).
     pub load_torque: f64,
     /// Supply pressure, bar (gauge).
     pub supply_pressure: f64,
@@ -335,6 +336,64 @@ pub enum PlantEvent {
     Stuck,
     /// The H-bridge switched direction.
     Reversal,
+    /// The command's magnitude passed the DAC limit: the DAC clamps it.
+    DacClamped,
+    /// The command is back inside the DAC limit.
+    DacInRange,
+    /// The valve's pressure target passed the supply pressure: the valve is fully open.
+    ValveSaturated,
+    /// The valve's pressure target is below the supply pressure again.
+    ValveUnsaturated,
+}
+
+impl PlantEvent {
+    /// Every event, in the order they are reported within one step.
+    pub const ALL: [PlantEvent; 7] = [
+        PlantEvent::Reversal,
+        PlantEvent::DacClamped,
+        PlantEvent::DacInRange,
+        PlantEvent::ValveSaturated,
+        PlantEvent::ValveUnsaturated,
+        PlantEvent::BreakAway,
+        PlantEvent::Stuck,
+    ];
+
+    fn bit(self) -> u8 {
+        1 << PlantEvent::ALL.iter().position(|&e| e == self).unwrap_or(0)
+    }
+}
+
+/// The events of one step (several can happen in the same step).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PlantEvents(u8);
+
+impl PlantEvents {
+    /// Adds an event.
+    pub fn push(&mut self, event: PlantEvent) {
+        self.0 |= event.bit();
+    }
+
+    /// Whether `event` happened.
+    pub fn contains(self, event: PlantEvent) -> bool {
+        self.0 & event.bit() != 0
+    }
+
+    /// Whether nothing happened.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The events in [`PlantEvent::ALL`] order.
+    pub fn iter(self) -> impl Iterator<Item = PlantEvent> {
+        PlantEvent::ALL
+            .into_iter()
+            .filter(move |&e| self.contains(e))
+    }
+
+    /// Both steps' events.
+    pub fn union(self, other: PlantEvents) -> PlantEvents {
+        PlantEvents(self.0 | other.0)
+    }
 }
 
 /// The plant: parameters plus state.
@@ -359,6 +418,12 @@ pub struct Plant {
     /// Last motor air flow, ANR m3/s.
     motor_flow: f64,
     noise: GaussianNoise,
+    /// Whether the DAC clamps the command (for the clamping events).
+    #[serde(default)]
+    dac_clamped: bool,
+    /// Whether the valve's target is limited by the supply (for the saturation events).
+    #[serde(default)]
+    valve_saturated: bool,
 }
 
 impl Plant {
@@ -382,6 +447,8 @@ impl Plant {
             adc: sensor_cfg.adc(0.0, 0.0),
             motor_flow: 0.0,
             noise: GaussianNoise::new(params.noise_seed),
+            dac_clamped: false,
+            valve_saturated: false,
         })
     }
 
@@ -397,11 +464,11 @@ impl Plant {
 
     /// Advances by `h` (0 < h <= internal step) with inputs held.
     ///
-    /// A longer `h` is split into internal steps (the first event is returned); a non-positive
-    /// or non-finite `h` does nothing.
-    pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Option<PlantEvent> {
+    /// A longer `h` is split into internal steps (the events of all are returned); a
+    /// non-positive or non-finite `h` does nothing.
+    pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> PlantEvents {
         if !(h.is_finite() && h > 0.0) {
-            return None;
+            return PlantEvents::default();
         }
         let hi = self.params.internal_step;
         if h <= hi * (1.0 + 1.0e-9) {
@@ -413,16 +480,16 @@ impl Plant {
         if (last - hi).abs() <= 1.0e-9 * hi {
             last = hi;
         }
-        let mut event = None;
+        let mut events = PlantEvents::default();
         for k in 0..n {
             let dt = if k + 1 == n { last } else { hi };
-            event = event.or(self.sub_step(inputs, dt));
+            events = events.union(self.sub_step(inputs, dt));
         }
-        event
+        events
     }
 
     /// One explicit step of length `h`: every derivative from the state at the step's start.
-    fn sub_step(&mut self, inputs: &PlantInputs, h: f64) -> Option<PlantEvent> {
+    fn sub_step(&mut self, inputs: &PlantInputs, h: f64) -> PlantEvents {
         let p = &self.params;
         let supply = if inputs.supply_pressure.is_finite() {
             inputs.supply_pressure.max(0.0) * BAR
@@ -435,13 +502,35 @@ impl Plant {
             0.0
         };
 
+        let mut events = PlantEvents::default();
+        let mut edge = |was: &mut bool, now: bool, on: PlantEvent, off: PlantEvent| {
+            if now != *was {
+                events.push(if now { on } else { off });
+                *was = now;
+            }
+        };
+
         // DAC and H-bridge.
         self.dac = dac::quantise(inputs.valve_command, p.dac_limit);
+        let clamped = inputs.valve_command.is_finite() && inputs.valve_command.abs() > p.dac_limit;
+        edge(
+            &mut self.dac_clamped,
+            clamped,
+            PlantEvent::DacClamped,
+            PlantEvent::DacInRange,
+        );
         let reversal = self.bridge.request(dac::direction(self.dac), p.dead_time);
 
         // Valve: play, dead band and table, supply limit, lag.
         let x = self.play.update(self.dac.abs(), p.valve_play);
-        let target = (self.table.pressure(x) * BAR).min(supply);
+        let wanted = self.table.pressure(x) * BAR;
+        edge(
+            &mut self.valve_saturated,
+            wanted > supply,
+            PlantEvent::ValveSaturated,
+            PlantEvent::ValveUnsaturated,
+        );
+        let target = wanted.min(supply);
         let p_valve = self.p_valve.min(supply);
         self.p_valve = valve::pressure_step(p_valve, target, supply, p.valve_time_constant, h);
 
@@ -465,12 +554,14 @@ impl Plant {
         self.bridge.advance(h);
 
         if reversal {
-            return Some(PlantEvent::Reversal);
+            events.push(PlantEvent::Reversal);
         }
-        rotor_event.map(|e| match e {
-            RotorEvent::BreakAway => PlantEvent::BreakAway,
-            RotorEvent::Stuck => PlantEvent::Stuck,
-        })
+        match rotor_event {
+            Some(RotorEvent::BreakAway) => events.push(PlantEvent::BreakAway),
+            Some(RotorEvent::Stuck) => events.push(PlantEvent::Stuck),
+            None => {}
+        }
+        events
     }
 
     /// Current outputs.
@@ -532,10 +623,12 @@ mod tests {
             speeds.push((from, plant.outputs().speed));
             for k in 1..=n {
                 let cmd = from + (to - from) * k as f64 / n as f64;
-                match plant.step(&inputs(cmd), H) {
-                    Some(PlantEvent::BreakAway) => start = start.or(Some(cmd)),
-                    Some(PlantEvent::Stuck) => stop = Some(cmd),
-                    _ => {}
+                let events = plant.step(&inputs(cmd), H);
+                if events.contains(PlantEvent::BreakAway) {
+                    start = start.or(Some(cmd));
+                }
+                if events.contains(PlantEvent::Stuck) {
+                    stop = Some(cmd);
                 }
                 if (cmd - cmd.round()).abs() < 1.0e-9 {
                     speeds.push((cmd.round(), plant.outputs().speed));
@@ -630,7 +723,10 @@ mod tests {
         let (mut reversals, mut saw_zero, mut max_dp) = (0, false, 0.0f64);
         let mut last = plant.outputs();
         for _ in 0..(4.0 / h).round() as usize {
-            if plant.step(&inputs(-1000.0), h) == Some(PlantEvent::Reversal) {
+            if plant
+                .step(&inputs(-1000.0), h)
+                .contains(PlantEvent::Reversal)
+            {
                 reversals += 1;
             }
             let now = plant.outputs();
@@ -860,31 +956,91 @@ mod tests {
     }
 
     #[test]
-    fn load_torque_slows_the_motor_and_can_stall_it() {
-        let free = hold(
-            &mut Plant::new(&PlantParams::default()).expect("valid"),
-            1000.0,
-            4.0,
+    fn an_opposing_load_slows_the_motor_an_assisting_one_speeds_it_up() {
+        // Steady speed at 1000 counts after 4 s under a constant load.
+        let speed_under = |load: f64| {
+            let mut plant = Plant::new(&PlantParams::default()).expect("valid");
+            let inp = PlantInputs {
+                load_torque: load,
+                ..inputs(1000.0)
+            };
+            for _ in 0..4000 {
+                plant.step(&inp, H);
+            }
+            plant.outputs().speed
+        };
+        let free = speed_under(0.0);
+        assert!(speed_under(0.3) < free - 50.0, "opposing");
+        assert!(speed_under(-0.3) > free + 20.0, "assisting");
+        // The H-bridge's pressure cannot hold a load far above the motor torque (about
+        // 2.2 N.m at 4.5 bar): the load drives the motor backwards.
+        assert!(speed_under(5.0) < -50.0, "overhauled");
+        // With the valve closed, stiction holds a small load of either sign; a larger
+        // assisting load turns the motor forward, an opposing one backward.
+        for (load, moving) in [(0.3, false), (-0.3, false), (-1.0, true), (1.0, true)] {
+            let mut plant = Plant::new(&PlantParams::default()).expect("valid");
+            let inp = PlantInputs {
+                load_torque: load,
+                ..inputs(0.0)
+            };
+            for _ in 0..2000 {
+                plant.step(&inp, H);
+            }
+            let w = plant.outputs().speed;
+            if moving {
+                assert_eq!(w.signum(), -load.signum(), "load {load}: {w}");
+            } else {
+                assert_eq!(w, 0.0, "load {load}");
+                assert!(plant.is_stuck());
+            }
+        }
+    }
+
+    #[test]
+    fn clamping_and_saturation_are_reported_once_each_way() {
+        let params = PlantParams {
+            dac_limit: 1200.0,
+            ..PlantParams::default()
+        };
+        let mut plant = Plant::new(&params).expect("valid");
+        let mut seen = Vec::new();
+        let mut run = |plant: &mut Plant, inp: PlantInputs, steps: usize| {
+            for _ in 0..steps {
+                seen.extend(plant.step(&inp, H).iter());
+            }
+        };
+        run(&mut plant, inputs(1000.0), 100);
+        run(&mut plant, inputs(2000.0), 100);
+        run(&mut plant, inputs(1000.0), 100);
+        let low_supply = PlantInputs {
+            supply_pressure: 1.0,
+            ..inputs(1000.0)
+        };
+        run(&mut plant, low_supply, 100);
+        run(&mut plant, inputs(1000.0), 100);
+        let clamping: Vec<PlantEvent> = seen
+            .iter()
+            .copied()
+            .filter(|e| !matches!(e, PlantEvent::BreakAway | PlantEvent::Stuck))
+            .collect();
+        assert_eq!(
+            clamping,
+            [
+                PlantEvent::DacClamped,
+                PlantEvent::DacInRange,
+                PlantEvent::ValveSaturated,
+                PlantEvent::ValveUnsaturated
+            ]
         );
-        let mut loaded = Plant::new(&PlantParams::default()).expect("valid");
-        hold(&mut loaded, 1000.0, 2.0);
-        let inp = PlantInputs {
-            load_torque: 0.3,
-            ..inputs(1000.0)
-        };
-        for _ in 0..2000 {
-            loaded.step(&inp, H);
-        }
-        assert!(loaded.outputs().speed < free.speed - 50.0);
-        let stall = PlantInputs {
-            load_torque: 5.0,
-            ..inputs(1000.0)
-        };
-        for _ in 0..3000 {
-            loaded.step(&stall, H);
-        }
-        assert_eq!(loaded.outputs().speed, 0.0);
-        assert!(loaded.is_stuck());
+        assert_eq!(plant.outputs().dac_counts, 1000.0);
+        // Several events of one step are all reported.
+        let mut e = PlantEvents::default();
+        e.push(PlantEvent::Stuck);
+        e.push(PlantEvent::Reversal);
+        assert_eq!(
+            e.iter().collect::<Vec<_>>(),
+            [PlantEvent::Reversal, PlantEvent::Stuck]
+        );
     }
 
     #[test]

@@ -1,6 +1,15 @@
-//! The rotor with Karnopp stick-slip friction: stuck until the drive torque exceeds the
-//! breakaway torque, then Coulomb + viscous + quadratic drag; a zero crossing of the speed
-//! stops the rotor and re-checks breakaway, so reversals pass through standstill.
+//! The rotor with Karnopp stick-slip friction under a signed external load: stuck until the
+//! net applied torque (motor minus load) exceeds the breakaway torque, then Coulomb + viscous +
+//! quadratic drag; a zero crossing of the speed stops the rotor and re-checks breakaway, so
+//! reversals pass through standstill.
+//!
+//! **Sign convention.** Speeds and the motor torque are positive forward. The external
+//! `load` torque is positive when it acts *against forward rotation* (a weight the motor lifts
+//! while turning forward) and negative when it *assists* it. It is an active load: it acts the
+//! same whichever way the shaft turns, so a load larger than the motor torque plus breakaway
+//! drives the rotor backwards, and an assisting load above breakaway turns it forward with no
+//! air at all. Below breakaway (`|drive - load| <= breakaway`) stiction holds the rotor still.
+//! A passive, dissipative load (a brake) is friction: `coulomb` and `viscous`.
 
 use serde::{Deserialize, Serialize};
 
@@ -20,11 +29,10 @@ pub struct RotorConfig {
 }
 
 impl RotorConfig {
-    /// Friction and load torque opposing a motion at `speed` rad/s (not at standstill), N.m.
-    pub fn resistance(&self, speed: f64, load: f64) -> f64 {
-        speed.signum() * (self.coulomb + load)
-            + self.viscous * speed
-            + self.quadratic * speed * speed.abs()
+    /// Friction torque opposing a motion at `speed` rad/s (not at standstill), N.m, signed
+    /// like the speed.
+    pub fn friction(&self, speed: f64) -> f64 {
+        speed.signum() * self.coulomb + self.viscous * speed + self.quadratic * speed * speed.abs()
     }
 }
 
@@ -65,16 +73,20 @@ impl Rotor {
         self.stuck
     }
 
-    /// Advances `h` s under motor torque `drive` (N.m, signed) and a passive load torque
-    /// `load` (N.m, opposing the motion; negative counts as 0).
+    /// Advances `h` s under motor torque `drive` and external load torque `load` (both N.m;
+    /// `drive` positive forward, `load` positive against forward rotation, see the module
+    /// comment). A non-finite load counts as 0.
     pub fn step(&mut self, cfg: &RotorConfig, drive: f64, load: f64, h: f64) -> Option<RotorEvent> {
-        let load = if load.is_finite() { load.max(0.0) } else { 0.0 };
+        let load = if load.is_finite() { load } else { 0.0 };
+        // Net torque the air and the load apply together, positive forward.
+        let applied = drive - load;
         if self.speed == 0.0 {
             let was_stuck = self.stuck;
-            if drive.abs() > cfg.breakaway + load {
-                // Breakaway: accelerate from rest against kinetic friction.
-                let dir = drive.signum();
-                self.speed = h * (drive - dir * (cfg.coulomb + load)) / cfg.inertia;
+            if applied.abs() > cfg.breakaway {
+                // Breakaway: accelerate from rest, in the direction of the net torque, against
+                // kinetic friction.
+                let dir = applied.signum();
+                self.speed = h * (applied - dir * cfg.coulomb) / cfg.inertia;
                 self.stuck = false;
                 return was_stuck.then_some(RotorEvent::BreakAway);
             }
@@ -82,14 +94,14 @@ impl Rotor {
             return (!was_stuck).then_some(RotorEvent::Stuck);
         }
         let w = self.speed;
-        let next = w + h * (drive - cfg.resistance(w, load)) / cfg.inertia;
+        let next = w + h * (applied - cfg.friction(w)) / cfg.inertia;
         if next * w > 0.0 {
             self.speed = next;
             return None;
         }
-        // Zero crossing: stop here; move on (either way) only if the drive breaks away again.
+        // Zero crossing: stop here; move on (either way) only if the net torque breaks away again.
         self.speed = 0.0;
-        if drive.abs() > cfg.breakaway + load {
+        if applied.abs() > cfg.breakaway {
             self.stuck = false;
             None
         } else {
@@ -133,7 +145,7 @@ mod tests {
         assert!(r.is_stuck());
         assert_eq!(run(&mut r, 0.36, 0.0, 1000), vec![RotorEvent::BreakAway]);
         assert!(r.speed() > 0.0 && !r.is_stuck());
-        // A load adds to the breakaway torque.
+        // An opposing load adds to the breakaway torque.
         let mut loaded = Rotor::new();
         assert!(run(&mut loaded, 0.5, 0.2, 1000).is_empty());
     }
@@ -144,7 +156,7 @@ mod tests {
         run(&mut r, 1.0, 0.0, 20_000);
         let w = r.speed();
         // Steady state: drive equals friction.
-        assert!((cfg().resistance(w, 0.0) - 1.0).abs() < 1e-6, "{w}");
+        assert!((cfg().friction(w) - 1.0).abs() < 1e-6, "{w}");
         // Between Coulomb and breakaway it keeps turning (the stick-slip hysteresis).
         run(&mut r, 0.3, 0.0, 20_000);
         assert!(r.speed() > 0.0);
@@ -170,6 +182,52 @@ mod tests {
         }
         assert!(saw_zero);
         assert!(r.speed() < 0.0);
-        assert!((cfg().resistance(r.speed(), 0.0) + 1.0).abs() < 1e-6);
+        assert!((cfg().friction(r.speed()) + 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn an_assisting_load_drives_the_rotor_forward_and_an_opposing_one_backward() {
+        // No air: an assisting load (negative) above breakaway turns the rotor forward, and
+        // settles where friction balances it.
+        let mut r = Rotor::new();
+        assert_eq!(run(&mut r, 0.0, -0.5, 20_000)[0], RotorEvent::BreakAway);
+        assert!(r.speed() > 0.0);
+        assert!((cfg().friction(r.speed()) - 0.5).abs() < 1e-6);
+        // Below breakaway stiction holds, whichever way the load acts.
+        for load in [-0.34, 0.34] {
+            let mut r = Rotor::new();
+            assert!(run(&mut r, 0.0, load, 5000).is_empty(), "{load}");
+            assert_eq!(r.speed(), 0.0);
+        }
+        // An assisting load helps the motor break away: 0.2 + 0.2 > 0.35.
+        let mut r = Rotor::new();
+        assert_eq!(run(&mut r, 0.2, -0.2, 10), vec![RotorEvent::BreakAway]);
+        // An opposing load larger than the motor torque plus breakaway drives it backwards
+        // (an overhauling weight), to where friction balances drive - load.
+        let mut r = Rotor::new();
+        run(&mut r, 0.5, 1.5, 20_000);
+        assert!(r.speed() < 0.0);
+        assert!((cfg().friction(r.speed()) - (0.5 - 1.5)).abs() < 1e-6);
+        // A forward-turning rotor slows under an opposing load and speeds up under an
+        // assisting one.
+        let speed_with = |load: f64| {
+            let mut r = Rotor::new();
+            run(&mut r, 1.0, load, 20_000);
+            r.speed()
+        };
+        assert!(speed_with(0.2) < speed_with(0.0) && speed_with(0.0) < speed_with(-0.2));
+    }
+
+    #[test]
+    fn the_model_is_mirror_symmetric() {
+        let (mut a, mut b) = (Rotor::new(), Rotor::new());
+        for k in 0..5000 {
+            let drive = 0.8 * (k as f64 * 1e-3).sin();
+            let load = 0.3 * (k as f64 * 7e-3).cos();
+            let ea = a.step(&cfg(), drive, load, 1e-3);
+            let eb = b.step(&cfg(), -drive, -load, 1e-3);
+            assert_eq!(ea, eb);
+            assert_eq!(a.speed(), -b.speed());
+        }
     }
 }

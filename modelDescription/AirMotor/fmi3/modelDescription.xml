@@ -66,7 +66,7 @@
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="valve_command" valueReference="1" description="Signed DAC command to the H-bridge valve; the sign selects the direction" causality="input" variability="continuous" unit="count" min="-4095.0" max="4095.0" start="0.0"/>
-    <Float64 name="load_torque" valueReference="2" description="External load torque opposing the rotation" causality="input" variability="continuous" unit="N.m" start="0.0"/>
+    <Float64 name="load_torque" valueReference="2" description="External load torque on the shaft: positive against forward rotation, negative assisting it" causality="input" variability="continuous" unit="N.m" start="0.0"/>
     <Float64 name="supply_pressure" valueReference="3" description="Supply pressure after the regulator (gauge)" causality="input" variability="continuous" unit="bar" min="0.0" max="10.0" start="4.5"/>
     <Float64 name="speed" valueReference="4" description="Shaft speed measured by the encoder, signed" causality="output" variability="continuous" initial="calculated" unit="rev/min"/>
     <Float64 name="adc_speed" valueReference="5" description="ADC reading of the F2V voltage (800 at rest)" causality="output" variability="continuous" initial="calculated" unit="count"/>

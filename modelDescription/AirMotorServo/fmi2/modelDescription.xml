@@ -77,7 +77,7 @@
       <Real unit="rev/min" start="450.0"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="load_torque" valueReference="2" description="External load torque opposing the rotation" causality="input" variability="continuous">
+    <ScalarVariable name="load_torque" valueReference="2" description="External load torque on the shaft: positive against forward rotation, negative assisting it" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 4 -->

@@ -70,7 +70,7 @@
   <ModelVariables>
     <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="setpoint" valueReference="1" description="Speed set-point, signed (the sign selects the direction)" causality="input" variability="continuous" unit="rev/min" start="450.0"/>
-    <Float64 name="load_torque" valueReference="2" description="External load torque opposing the rotation" causality="input" variability="continuous" unit="N.m" start="0.0"/>
+    <Float64 name="load_torque" valueReference="2" description="External load torque on the shaft: positive against forward rotation, negative assisting it" causality="input" variability="continuous" unit="N.m" start="0.0"/>
     <Float64 name="speed" valueReference="3" description="Shaft speed measured by the encoder, signed" causality="output" variability="continuous" initial="calculated" unit="rev/min"/>
     <Float64 name="valve_command" valueReference="4" description="DAC command the controller writes to the valve" causality="output" variability="continuous" initial="calculated" unit="count"/>
     <Int32 name="region" valueReference="5" description="Active local controller: 1 low, 2 medium, 3 high" causality="output" variability="discrete" initial="calculated" min="1" max="3"/>
