@@ -19,7 +19,7 @@
 //! writes BENCHMARKS.md. Short runs: `cargo bench -p airmotor-runner --bench master --
 //! --warm-up-time 1 --measurement-time 3`.
 
-use airmotor_runner::import::{Fmu, Log};
+use airmotor_runner::import::{Fmu, Log, Logging};
 use airmotor_runner::master::{Algorithm, Drive, Plan, PortRef, Signal, TimeGrid};
 use airmotor_runner::record::CsvSink;
 use airmotor_runner::unit::{Direction, FmuUnit, PortType, Unit};
@@ -102,8 +102,8 @@ impl Experiment<'_> {
         let signal = (self.signal)();
         let start = Instant::now();
         let log = Arc::new(Log::new(false));
-        let unit =
-            FmuUnit::new(self.fmu, self.fmu.model_identifier(), log, false).expect("instantiate");
+        let unit = FmuUnit::new(self.fmu, self.fmu.model_identifier(), log, &Logging::Off)
+            .expect("instantiate");
         let mut units: Vec<Box<dyn Unit>> = vec![Box::new(unit)];
         let unit = units[0].as_ref();
         let drive = Drive {
@@ -142,7 +142,7 @@ impl Experiment<'_> {
         .expect("plan");
         let file = dir.join("results.csv");
         let setup = start.elapsed();
-        let mut sink = CsvSink::create(&file, &names, false).expect("create the CSV file");
+        let mut sink = CsvSink::create(&file, &names).expect("create the CSV file");
         let start = Instant::now();
         let outcome = plan.run(&mut units, &[], &mut sink).expect("run");
         drop(units);
@@ -224,7 +224,8 @@ fn air_motor(c: &mut Criterion) {
 fn start_up(path: &Path) {
     let fmu = Fmu::open(path).expect("open");
     let log = Arc::new(Log::new(false));
-    let mut unit = FmuUnit::new(&fmu, fmu.model_identifier(), log, false).expect("instantiate");
+    let mut unit =
+        FmuUnit::new(&fmu, fmu.model_identifier(), log, &Logging::Off).expect("instantiate");
     unit.enter_initialization(0.0, Some(1.0), &[])
         .expect("enter initialisation");
     unit.exit_initialization().expect("exit initialisation");

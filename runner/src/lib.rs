@@ -4,10 +4,12 @@
 //! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
 //! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
 
+pub mod cleanup;
 pub mod criteria;
 pub mod csv;
 pub mod identify;
 pub mod import;
+pub mod interrupt;
 pub mod master;
 pub mod record;
 pub mod run;

@@ -1,14 +1,18 @@
 //! `airmotor`: the command line of the runner. Exit status 0 when all went well, 1 when a
-//! criterion failed, 2 for an error (one line on stderr).
+//! criterion failed, 2 for an error (one line on stderr), 130 / 143 when Ctrl-C / SIGTERM
+//! stopped it (one line saying what was kept). A panic is a bug: one line asking for a
+//! report, and status 2.
 
 use airmotor_runner::identify::data::from_csv;
 use airmotor_runner::identify::model::Identified;
 use airmotor_runner::identify::progress::TerminalProgress;
 use airmotor_runner::identify::spec::ModelSpec;
 use airmotor_runner::identify::study::{self, StudyOptions};
-use airmotor_runner::import::{Fmu, Log};
+use airmotor_runner::import::{Fmu, Log, Logging};
+use airmotor_runner::interrupt;
 use airmotor_runner::record::write_atomic;
-use airmotor_runner::run::run_scenario;
+use airmotor_runner::run::run_scenario_with;
+use airmotor_runner::scenario::LoadOptions;
 use airmotor_runner::simulate::{SimulateOptions, simulate};
 use airmotor_runner::validate::predict::Mode;
 use anyhow::{Context, Result};
@@ -21,9 +25,17 @@ use std::sync::Arc;
 #[derive(Parser)]
 #[command(name = "airmotor", version, about)]
 struct Cli {
-    /// Print every message the FMUs log as it arrives.
-    #[arg(long, global = true)]
-    log: bool,
+    /// Turn the FMUs' logging on and print their messages as they arrive: `--log` for every
+    /// category an FMU declares but `logCalls`, `--log=logEvents,logCalls` for those.
+    #[arg(
+        long,
+        global = true,
+        value_name = "CATEGORY,...",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = ""
+    )]
+    log: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -60,6 +72,9 @@ enum Command {
         /// A variable to record (repeatable; default: every output).
         #[arg(long = "output-variable", value_name = "NAME")]
         output_variables: Vec<String>,
+        /// Run even a grid of more than 1e8 steps or a CSV estimated above 5 GB.
+        #[arg(long)]
+        force: bool,
     },
     /// Identify linear and nonlinear (NARX) models from input/output data in a CSV file, and validate them.
     Identify {
@@ -125,9 +140,13 @@ enum Command {
     Run {
         /// The scenario (TOML).
         scenario: PathBuf,
-        /// Output folder (default: `out/<scenario name>`).
+        /// Output folder (default: `out/<scenario name>`); replaced as a whole when the run
+        /// finishes, left as it was (the run in `<out>.failed`) when it fails.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run even a grid of more than 1e8 steps or a CSV estimated above 5 GB.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -226,9 +245,47 @@ fn predict(
     Ok(0)
 }
 
+/// Where bugs are reported.
+const REPORT_AT: &str = concat!(env!("CARGO_PKG_REPOSITORY"), "/issues");
+
+/// A panic is a bug: one line saying what failed and where to report it, the temporary
+/// files removed, and status 2 (not Rust's 101 with a backtrace hint).
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "error: internal error: {}{at}; this is a bug in airmotor {}, please report it at {REPORT_AT} with the command you ran",
+            what.replace('\n', " "),
+            env!("CARGO_PKG_VERSION")
+        );
+        airmotor_runner::cleanup::try_remove_all();
+        std::process::exit(2);
+    }));
+}
+
 fn main() -> ExitCode {
+    install_panic_hook();
     let cli = Cli::parse();
-    let log = Arc::new(Log::new(cli.log));
+    if let Err(e) = interrupt::install(std::time::Duration::from_secs(2)) {
+        eprintln!("error: cannot install the signal handlers: {e}");
+        return ExitCode::from(2);
+    }
+    // A way for the test suite to reach the panic hook; not in release builds.
+    #[cfg(debug_assertions)]
+    if std::env::var_os("AIRMOTOR_TEST_PANIC").is_some() {
+        panic!("AIRMOTOR_TEST_PANIC is set");
+    }
+    let logging = Logging::from_flag(cli.log.as_deref());
+    let log = Arc::new(Log::new(logging != Logging::Off));
     let result: Result<u8> = match &cli.command {
         Command::Info { fmu } => info(fmu).map(|_| 0),
         Command::Simulate {
@@ -240,6 +297,7 @@ fn main() -> ExitCode {
             output_file,
             start_values,
             output_variables,
+            force,
         } => {
             let options = SimulateOptions {
                 start_time: *start_time,
@@ -249,6 +307,8 @@ fn main() -> ExitCode {
                 output_file: output_file.clone(),
                 start_values: start_values.clone(),
                 output_variables: output_variables.clone(),
+                logging: logging.clone(),
+                force: *force,
             };
             simulate(fmu, &options, log.clone())
                 .map(|outcome| {
@@ -303,7 +363,11 @@ fn main() -> ExitCode {
             mode,
             output_file,
         } => predict(model, data, input, output, mode, output_file.as_deref()),
-        Command::Run { scenario, out } => {
+        Command::Run {
+            scenario,
+            out,
+            force,
+        } => {
             let stem = scenario
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -311,7 +375,11 @@ fn main() -> ExitCode {
             let out = out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            run_scenario(scenario, &out, log.clone())
+            let options = LoadOptions {
+                logging: logging.clone(),
+                force: *force,
+            };
+            run_scenario_with(scenario, &out, log.clone(), &options)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;
@@ -345,6 +413,16 @@ fn main() -> ExitCode {
                 })
         }
     };
+    if !interrupt::claim_exit() {
+        // The signal watcher is ending the process (and says what was kept).
+        loop {
+            std::thread::park();
+        }
+    }
+    if let Some(signal) = interrupt::requested() {
+        eprintln!("{}", interrupt::line(signal));
+        return ExitCode::from(interrupt::exit_status(signal));
+    }
     match result {
         Ok(code) => ExitCode::from(code),
         Err(error) => {

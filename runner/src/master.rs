@@ -111,6 +111,14 @@ pub enum MasterError {
     /// The recorder failed.
     #[error("writing results: {0}")]
     Sink(#[from] std::io::Error),
+    /// The stop flag was raised (a signal): the run ended before `time`.
+    #[error("stopped by signal {signal} at t = {time}")]
+    Stopped {
+        /// The flag's value (the signal number).
+        signal: i32,
+        /// The communication point reached.
+        time: f64,
+    },
 }
 
 /// How a run ended.
@@ -163,6 +171,8 @@ pub struct Plan {
     /// Per recorded column: where its value comes from.
     columns: Vec<Column>,
     decimation: u64,
+    /// Checked before every step: non-zero stops the run.
+    stop: Option<&'static std::sync::atomic::AtomicI32>,
 }
 
 fn port_name(units: &[Box<dyn Unit>], p: PortRef) -> String {
@@ -324,7 +334,14 @@ impl Plan {
             drives: signals,
             columns,
             decimation: decimation.max(1),
+            stop: None,
         })
+    }
+
+    /// Stops the run (with [`MasterError::Stopped`]) before the next step once `flag` is
+    /// non-zero.
+    pub fn stop_when(&mut self, flag: &'static std::sync::atomic::AtomicI32) {
+        self.stop = Some(flag);
     }
 
     /// The order units are stepped in.
@@ -455,6 +472,12 @@ impl Plan {
         let mut until_row = self.decimation;
         for n in 0..steps {
             let t = grid.point(n);
+            if let Some(flag) = self.stop {
+                let signal = flag.load(std::sync::atomic::Ordering::Relaxed);
+                if signal != 0 {
+                    return Err(MasterError::Stopped { signal, time: t });
+                }
+            }
             let h = grid.point(n + 1) - t;
             let mut ended: Option<(usize, StepOutcome)> = None;
             match self.algorithm {
@@ -622,6 +645,8 @@ mod tests {
             discrete: false,
             start: None,
             unit: None,
+            min: None,
+            max: None,
         };
         Box::new(Mock {
             name,
@@ -780,6 +805,37 @@ mod tests {
             (jacobi[2][1] - (1.0 + 0.1 * 1.0 + 0.1 * 1.1)).abs() < 1e-12,
             "{jacobi:?}"
         );
+    }
+
+    #[test]
+    fn a_raised_stop_flag_ends_the_run_before_the_next_step() {
+        static STOP: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
+        let mut units = vec![mock("a", false)];
+        let grid = TimeGrid {
+            start: 0.0,
+            stop: 1.0,
+            step: 0.1,
+        };
+        let record = [PortRef { unit: 0, port: 1 }];
+        let mut plan = Plan::new(
+            &units,
+            &[],
+            vec![],
+            &record,
+            1,
+            grid,
+            Algorithm::GaussSeidel,
+        )
+        .expect("plan");
+        plan.stop_when(&STOP);
+        STOP.store(15, std::sync::atomic::Ordering::Relaxed);
+        let mut rows = Rows(Vec::new());
+        let e = plan.run(&mut units, &[], &mut rows).expect_err("stopped");
+        assert!(
+            matches!(e, MasterError::Stopped { signal: 15, time } if time == 0.0),
+            "{e}"
+        );
+        assert_eq!(rows.0.len(), 1, "the initial row only");
     }
 
     #[test]

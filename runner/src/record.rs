@@ -8,10 +8,15 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// A file written under a temporary name and renamed into place by [`AtomicFile::commit`].
+///
+/// The temporary is `.<name>.<pid>.partial` beside the target, registered with
+/// [`crate::cleanup`] (a signal removes it), and partial files of dead processes beside the
+/// target are swept when a new one starts.
 pub struct AtomicFile {
     target: PathBuf,
     temporary: PathBuf,
     writer: BufWriter<File>,
+    _registered: crate::cleanup::Registered,
 }
 
 impl AtomicFile {
@@ -24,12 +29,22 @@ impl AtomicFile {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let temporary = target.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+        let prefix = format!(".{name}.");
+        let folder = target
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        crate::cleanup::sweep(folder, |n| {
+            crate::cleanup::pid_after(n.strip_suffix(".partial")?, &prefix, '.')
+        });
+        let temporary = target.with_file_name(format!("{prefix}{}.partial", crate::cleanup::pid()));
+        let registered = crate::cleanup::register(&temporary);
         let writer = BufWriter::with_capacity(1 << 16, File::create(&temporary)?);
         Ok(AtomicFile {
             target: target.to_owned(),
             temporary,
             writer,
+            _registered: registered,
         })
     }
 
@@ -39,10 +54,17 @@ impl AtomicFile {
     }
 
     /// Flushes and renames the file into place.
-    pub fn commit(mut self) -> std::io::Result<()> {
+    pub fn commit(self) -> std::io::Result<()> {
+        let target = self.target.clone();
+        self.commit_as(&target)
+    }
+
+    /// Flushes and renames the file to `path` instead of its target (a failed run's rows
+    /// beside the good results they must not replace); `path` must be in the same folder.
+    pub fn commit_as(mut self, path: &Path) -> std::io::Result<()> {
         self.writer.flush()?;
         self.writer.get_ref().sync_all()?;
-        std::fs::rename(&self.temporary, &self.target)?;
+        std::fs::rename(&self.temporary, path)?;
         Ok(())
     }
 }
@@ -61,6 +83,43 @@ pub fn write_atomic(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
     file.commit()
 }
 
+/// Most communication steps a run takes unless forced (`--force`).
+pub const MAX_STEPS: u64 = 100_000_000;
+/// Largest estimated results CSV a run writes unless forced (`--force`), bytes (5 GB).
+pub const MAX_CSV_BYTES: u64 = 5_000_000_000;
+/// Bytes per value in the estimate: a shortest round-trip number is at most 17 significant
+/// digits, a sign, a point, an exponent and the separator (24); real columns average less.
+pub const BYTES_PER_VALUE: u64 = 20;
+
+/// Rows a run records: the first point, every `decimation`-th step and the last.
+pub fn rows_recorded(steps: u64, decimation: u64) -> u64 {
+    1 + steps.div_ceil(decimation.max(1))
+}
+
+/// Why a run of `steps` communication steps whose CSV has `rows` rows of `columns` values
+/// (time included) is too big to start unless forced, if it is: the size said in numbers.
+pub fn too_big(steps: u64, rows: u64, columns: usize) -> Option<String> {
+    let bytes = rows
+        .saturating_mul(columns as u64)
+        .saturating_mul(BYTES_PER_VALUE);
+    let size = format!(
+        "about {:.1} GB ({rows} rows x {columns} columns x {BYTES_PER_VALUE} bytes)",
+        bytes as f64 / 1e9
+    );
+    if steps > MAX_STEPS {
+        Some(format!(
+            "the grid has {steps} steps, more than {MAX_STEPS:.0e} (its CSV would be {size})"
+        ))
+    } else if bytes > MAX_CSV_BYTES {
+        Some(format!(
+            "its CSV would be {size}, more than {:.0} GB",
+            MAX_CSV_BYTES as f64 / 1e9
+        ))
+    } else {
+        None
+    }
+}
+
 /// Size of the chunks rows are written to the file in.
 const CHUNK: usize = 1 << 16;
 
@@ -70,13 +129,14 @@ pub struct CsvSink {
     line: Vec<u8>,
     /// How each column (time first) is written: learned from its values.
     formats: Vec<Format>,
-    /// The recorded values, kept for the summary and for identification later.
-    pub keep: Option<Vec<Vec<f64>>>,
+    /// Rows written so far, and the time of the last.
+    rows: u64,
+    last_time: Option<f64>,
 }
 
 impl CsvSink {
-    /// Starts a CSV file with columns `time` and `names`; `keep` also keeps the rows in memory.
-    pub fn create(target: &Path, names: &[String], keep: bool) -> std::io::Result<CsvSink> {
+    /// Starts a CSV file with columns `time` and `names`.
+    pub fn create(target: &Path, names: &[String]) -> std::io::Result<CsvSink> {
         let mut file = AtomicFile::create(target)?;
         let header: Vec<String> = std::iter::once("time")
             .chain(names.iter().map(String::as_str))
@@ -87,21 +147,33 @@ impl CsvSink {
             file,
             line: Vec::with_capacity(CHUNK + 4096),
             formats: Vec::new(),
-            keep: keep.then(Vec::new),
+            rows: 0,
+            last_time: None,
         })
     }
 
+    /// Rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// Time of the last row written, if any.
+    pub fn last_time(&self) -> Option<f64> {
+        self.last_time
+    }
+
     /// Flushes and renames the file into place.
-    pub fn commit(self) -> std::io::Result<Option<Vec<Vec<f64>>>> {
-        let CsvSink {
-            mut file,
-            keep,
-            line,
-            ..
-        } = self;
+    pub fn commit(self) -> std::io::Result<()> {
+        let CsvSink { mut file, line, .. } = self;
         file.writer().write_all(&line)?;
-        file.commit()?;
-        Ok(keep)
+        file.commit()
+    }
+
+    /// Flushes and renames the file to `path` (see [`AtomicFile::commit_as`]).
+    pub fn commit_as(self, path: &Path) -> std::io::Result<()> {
+        let CsvSink { mut file, line, .. } = self;
+        file.writer().write_all(&line)?;
+        file.commit_as(path)
     }
 }
 
@@ -248,12 +320,8 @@ impl Sink for CsvSink {
             self.file.writer().write_all(&self.line)?;
             self.line.clear();
         }
-        if let Some(rows) = &mut self.keep {
-            let mut row = Vec::with_capacity(values.len() + 1);
-            row.push(time);
-            row.extend_from_slice(values);
-            rows.push(row);
-        }
+        self.rows += 1;
+        self.last_time = Some(time);
         Ok(())
     }
 }
@@ -322,7 +390,7 @@ mod tests {
         }
         let dir = tempfile::tempdir().expect("dir");
         let target = dir.path().join("r.csv");
-        let mut sink = CsvSink::create(&target, &["a".into()], true).expect("create");
+        let mut sink = CsvSink::create(&target, &["a".into()]).expect("create");
         sink.row(0.0, &[1.5]).expect("row");
         assert!(!target.exists(), "nothing at the target before commit");
         drop(sink);
@@ -332,10 +400,9 @@ mod tests {
             0,
             "the partial file is removed"
         );
-        let mut sink = CsvSink::create(&target, &["a".into()], true).expect("create");
+        let mut sink = CsvSink::create(&target, &["a".into()]).expect("create");
         sink.row(0.0, &[1.5]).expect("row");
-        let kept = sink.commit().expect("commit").expect("rows");
-        assert_eq!(kept, vec![vec![0.0, 1.5]]);
+        sink.commit().expect("commit");
         assert_eq!(
             std::fs::read_to_string(&target).expect("read"),
             "\"time\",\"a\"\n0,1.5\n"

@@ -1,11 +1,14 @@
 //! `airmotor simulate` and `airmotor info`: one FMU with fmusim / FMPy semantics: defaults
 //! from the DefaultExperiment, inputs from CSV (continuous ones interpolated linearly,
 //! discrete ones held), start values from `NAME=VALUE`, every output recorded by default.
+//! Options are checked before anything runs; the result file is written under a temporary
+//! name and renamed when complete, and a failed run's rows go to `<name>.failed.<ext>`
+//! beside it, so a good result file is never replaced by a partial one.
 
-use crate::import::{Fmu, ImportError, Log};
+use crate::import::{Fmu, ImportError, Log, Logging};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
 use crate::record::CsvSink;
-use crate::scenario::{closest, stimulus};
+use crate::scenario::{closest, first_refused, stimulus};
 use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitError, Value};
 use model_description::FmiVersion;
 use std::fmt::Write;
@@ -29,6 +32,10 @@ pub struct SimulateOptions {
     pub start_values: Vec<String>,
     /// Variables to record.
     pub output_variables: Vec<String>,
+    /// The FMU's log categories to turn on.
+    pub logging: Logging,
+    /// Run even past the size limits of [`crate::record::too_big`].
+    pub force: bool,
 }
 
 /// Why a simulation failed.
@@ -54,6 +61,39 @@ pub enum SimulateError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The run failed after it started: its rows are in `partial`, the result file is as it was.
+    #[error("{error}; the {rows} rows recorded before the failure are in {partial} ({kept})", partial = .partial.display())]
+    Failed {
+        /// What failed (not a `source`: the message already holds it).
+        error: Box<SimulateError>,
+        /// Rows in `partial`.
+        rows: u64,
+        /// `<name>.failed.<ext>`.
+        partial: PathBuf,
+        /// What the result file kept, as a clause.
+        kept: String,
+    },
+    /// A signal stopped the run; nothing of it was kept.
+    #[error("interrupted by {}: {kept}", crate::interrupt::name(*.signal))]
+    Interrupted {
+        /// The signal.
+        signal: i32,
+        /// What was kept, as a clause.
+        kept: String,
+    },
+}
+
+/// Where a failed run's rows go: `<stem>.failed.<ext>` beside `file`.
+pub fn failed_path(file: &Path) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = match file.extension() {
+        Some(ext) => format!("{stem}.failed.{}", ext.to_string_lossy()),
+        None => format!("{stem}.failed"),
+    };
+    file.with_file_name(name)
 }
 
 /// How a simulation ended.
@@ -117,7 +157,7 @@ pub fn simulate(
         .or(de.step_size)
         .unwrap_or((stop - start) / 500.0);
     let grid = TimeGrid { start, stop, step };
-    let unit = FmuUnit::new(&fmu, fmu.model_identifier(), log, false)?;
+    let unit = FmuUnit::new(&fmu, fmu.model_identifier(), log, &options.logging)?;
     let mut units: Vec<Box<dyn Unit>> = vec![Box::new(unit)];
     let unit = units[0].as_ref();
 
@@ -148,10 +188,19 @@ pub fn simulate(
                 })?)
             }
         };
+        if let Value::Number(x) = parsed
+            && let Some(why) = port.refuses(x)
+        {
+            return Err(SimulateError::Option(format!(
+                "--start-value {text}: {why}"
+            )));
+        }
         values.push((p, parsed));
     }
 
     let mut drives = Vec::new();
+    // Input columns checked against their variables' ranges once the size is known to be fine.
+    let mut checks = Vec::new();
     if let Some(file) = &options.input_file {
         let base = file.parent().map(Path::to_owned).unwrap_or_default();
         let name_in_base = file
@@ -180,6 +229,7 @@ pub fn simulate(
                     .map_err(|e| SimulateError::Option(format!("{}: {e}", file.display())))?;
             let signal = stimulus::compile(&spec, &base, step)
                 .map_err(|e| SimulateError::Option(format!("{}: {e}", file.display())))?;
+            checks.push((p, column, signal.clone()));
             drives.push(Drive {
                 target: PortRef { unit: 0, port: p },
                 signal: Box::new(move |n, t| signal.at(n, t)),
@@ -210,18 +260,70 @@ pub fn simulate(
         .map(|&port| PortRef { unit: 0, port })
         .collect();
     let mut plan = Plan::new(&units, &[], drives, &refs, 1, grid, Algorithm::GaussSeidel)?;
+    let steps = grid.steps();
+    if let Some(why) = crate::record::too_big(steps, steps + 1, names.len() + 1)
+        && !options.force
+    {
+        return Err(SimulateError::Option(format!(
+            "the run is too big: {why}; pass --force to run it anyway, or record fewer \
+             variables (--output-variable), a longer --step-size or a shorter run"
+        )));
+    }
+    for (p, column, signal) in checks {
+        if let Some(why) = first_refused(&units[0].ports()[p], grid, &|n, t| signal.at(n, t)) {
+            let input = options.input_file.as_deref().unwrap_or(Path::new(""));
+            return Err(SimulateError::Option(format!(
+                "{}: column `{column}`: {why}",
+                input.display()
+            )));
+        }
+    }
+    plan.stop_when(&crate::interrupt::SIGNAL);
     let file = options
         .output_file
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", fmu.model_identifier())));
+    let kept = if file.exists() {
+        format!("{} keeps its previous results", file.display())
+    } else {
+        format!("{} was not written", file.display())
+    };
+    crate::interrupt::set_kept(format!("{kept}; the interrupted run was discarded"));
     let io = |source| SimulateError::Io {
         path: file.clone(),
         source,
     };
-    let mut sink = CsvSink::create(&file, &names, false).map_err(io)?;
+    let mut sink = CsvSink::create(&file, &names).map_err(io)?;
     let outcome = plan.run(&mut units, &[values], &mut sink);
-    sink.commit().map_err(io)?;
-    let outcome = outcome?;
+    let outcome = match outcome {
+        Ok(outcome) => {
+            sink.commit().map_err(io)?;
+            crate::cleanup::remove(&failed_path(&file));
+            crate::interrupt::set_kept(format!("the results are in {}", file.display()));
+            outcome
+        }
+        Err(MasterError::Stopped { signal, .. }) => {
+            return Err(SimulateError::Interrupted {
+                signal,
+                kept: format!("{kept}; the interrupted run was discarded"),
+            });
+        }
+        Err(e) => {
+            let partial = failed_path(&file);
+            let rows = sink.rows();
+            sink.commit_as(&partial)
+                .map_err(|source| SimulateError::Io {
+                    path: partial.clone(),
+                    source,
+                })?;
+            return Err(SimulateError::Failed {
+                error: Box::new(e.into()),
+                rows,
+                partial,
+                kept,
+            });
+        }
+    };
     Ok(Simulated {
         steps: outcome.steps,
         rows: outcome.rows,

@@ -2,7 +2,7 @@
 //! (an imported FMU here; the hardware adapter later takes a unit's place without touching
 //! the master). [`FmuUnit`] implements it for an imported FMU.
 
-use crate::import::{Fmu, ImportError, Instance, Log, StepOutcome};
+use crate::import::{Fmu, ImportError, Instance, Log, Logging, StepOutcome};
 use model_description::{Causality, FmiVersion, VariableType};
 use std::sync::Arc;
 
@@ -49,6 +49,59 @@ pub struct Port {
     pub start: Option<String>,
     /// Unit of the value, if any.
     pub unit: Option<String>,
+    /// Smallest value the unit accepts (the modelDescription's `min`), if declared.
+    pub min: Option<f64>,
+    /// Largest value the unit accepts (the modelDescription's `max`), if declared.
+    pub max: Option<f64>,
+}
+
+impl Port {
+    /// Why the port cannot take `value`, if it cannot: outside the declared `min`/`max`, not a
+    /// whole Int32, not 0/1 for a Boolean, or not finite for a Float64 (the checks an FMU's
+    /// set call makes, made before the run instead).
+    pub fn refuses(&self, value: f64) -> Option<String> {
+        let unit = self
+            .unit
+            .as_deref()
+            .map(|u| format!(" {u}"))
+            .unwrap_or_default();
+        match self.ty {
+            PortType::Int32
+                if value.fract() != 0.0
+                    || !(f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&value) =>
+            {
+                return Some(format!(
+                    "{value} is not an Int32 value (a whole number from {} to {})",
+                    i32::MIN,
+                    i32::MAX
+                ));
+            }
+            PortType::Boolean if value != 0.0 && value != 1.0 => {
+                return Some(format!("{value} is not a Boolean value (true or false)"));
+            }
+            PortType::Float64 if !value.is_finite() => {
+                return Some(format!("{value} is not a finite number"));
+            }
+            _ => {}
+        }
+        if let Some(min) = self.min
+            && value < min
+        {
+            return Some(format!(
+                "{value}{unit} is below the min {min}{unit} declared for `{}`",
+                self.name
+            ));
+        }
+        if let Some(max) = self.max
+            && value > max
+        {
+            return Some(format!(
+                "{value}{unit} is above the max {max}{unit} declared for `{}`",
+                self.name
+            ));
+        }
+        None
+    }
 }
 
 /// A value to set before initialisation.
@@ -135,13 +188,15 @@ fn port_type(ty: VariableType) -> Option<PortType> {
 }
 
 impl FmuUnit {
-    /// Instantiates `fmu` as the unit `name`.
+    /// Instantiates `fmu` as the unit `name`, with the FMU's logging on for the categories
+    /// `logging` asks for (`loggingOn`, then `SetDebugLogging` with the categories).
     pub fn new(
         fmu: &Fmu,
         name: &str,
         log: Arc<Log>,
-        logging_on: bool,
+        logging: &Logging,
     ) -> Result<FmuUnit, UnitError> {
+        let categories = logging.categories(fmu).map_err(UnitError::Other)?;
         let d = &fmu.description;
         let fmi3 = d.fmi_version == FmiVersion::Fmi3;
         let mut ports = Vec::new();
@@ -167,6 +222,8 @@ impl FmuUnit {
                 discrete: v.variability != model_description::Variability::Continuous,
                 start: v.start.clone(),
                 unit: v.unit.clone(),
+                min: v.min,
+                max: v.max,
             });
         }
         let mut dependencies = vec![None; ports.len()];
@@ -179,7 +236,13 @@ impl FmuUnit {
                 });
             }
         }
-        let instance = fmu.instantiate(name, log, logging_on)?;
+        let mut instance = fmu.instantiate(name, log, categories.is_some())?;
+        if let Some(list) = categories.as_ref().filter(|l| !l.is_empty()) {
+            // Off first, then the list on: FMUs differ on whether naming categories turns
+            // the others off (the standard says only the named ones log).
+            instance.set_debug_logging(false, &[])?;
+            instance.set_debug_logging(true, list)?;
+        }
         Ok(FmuUnit {
             name: name.to_owned(),
             ports,

@@ -120,12 +120,40 @@ fn a_discard_without_terminate_ends_the_run_with_an_error_and_keeps_the_rows() {
         start_values: vec!["discard_at=0.35".into()],
         ..Default::default()
     };
+    std::fs::write(&out, "previous good results").expect("write");
     let error = simulate(&path, &options, Arc::new(Log::new(false))).expect_err("discard");
+    let text = error.to_string();
+    assert!(text.contains("discarded the step at t = 0.35"), "{text}");
+    let partial = dir.path().join("discard.failed.csv");
     assert!(
-        error.to_string().contains("discarded the step at t = 0.35"),
-        "{error}"
+        text.contains(&format!(
+            "rows recorded before the failure are in {}",
+            partial.display()
+        )) && text.contains("keeps its previous results"),
+        "{text}"
     );
-    assert!(out.exists(), "the rows before the discard are written");
+    assert_eq!(
+        std::fs::read_to_string(&out).expect("out"),
+        "previous good results",
+        "a failed run never replaces the previous results"
+    );
+    let rows = std::fs::read_to_string(&partial).expect("partial");
+    assert_eq!(
+        rows.lines().count(),
+        1 + 5,
+        "header, the rows at 0, 0.1, 0.2, 0.3 and the last time reached, 0.35"
+    );
+    // A later successful run replaces the results and removes the stale partial file.
+    let options = SimulateOptions {
+        start_values: vec![],
+        ..options
+    };
+    simulate(&path, &options, Arc::new(Log::new(false))).expect("run");
+    assert!(!partial.exists());
+    assert_ne!(
+        std::fs::read_to_string(&out).expect("out"),
+        "previous good results"
+    );
 }
 
 #[test]

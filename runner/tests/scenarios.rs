@@ -13,9 +13,10 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-fn run(file: &Path) -> Result<airmotor_runner::run::Finished, RunError> {
+/// Runs `file` into a fresh folder; the folder lives as long as the returned guard.
+fn run(file: &Path) -> Result<(airmotor_runner::run::Finished, tempfile::TempDir), RunError> {
     let out = tempfile::tempdir().expect("dir");
-    run_scenario(file, out.path(), Arc::new(Log::new(false)))
+    run_scenario(file, &out.path().join("out"), Arc::new(Log::new(false))).map(|f| (f, out))
 }
 
 #[test]
@@ -24,7 +25,7 @@ fn every_shipped_scenario_runs() {
     for entry in std::fs::read_dir(root().join("scenarios")).expect("scenarios") {
         let path = entry.expect("entry").path();
         if path.extension().is_some_and(|e| e == "toml") {
-            let finished = run(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let (finished, _dir) = run(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(finished.summary.outcome.rows > 100, "{}", path.display());
             assert!(finished.summary.outcome.terminated_by.is_none());
             ran += 1;
@@ -35,8 +36,8 @@ fn every_shipped_scenario_runs() {
 
 #[test]
 fn the_two_fmu_loop_settles_like_the_single_closed_loop_fmu() {
-    let two = run(&root().join("scenarios/closed_loop.toml")).expect("two FMUs");
-    let one = run(&root().join("scenarios/closed_loop_servo.toml")).expect("one FMU");
+    let (two, _a) = run(&root().join("scenarios/closed_loop.toml")).expect("two FMUs");
+    let (one, _b) = run(&root().join("scenarios/closed_loop_servo.toml")).expect("one FMU");
     let speed = |f: &airmotor_runner::run::Finished, name: &str, t: f64| {
         let c = f
             .summary
@@ -45,7 +46,11 @@ fn the_two_fmu_loop_settles_like_the_single_closed_loop_fmu() {
             .position(|n| n == name)
             .expect("column")
             + 1;
-        f.rows.iter().find(|r| r[0] >= t - 1e-9).expect("row")[c]
+        f.rows()
+            .expect("rows")
+            .into_iter()
+            .find(|r| r[0] >= t - 1e-9)
+            .expect("row")[c]
     };
     for (t, target) in [(3.9, 200.0), (7.9, 450.0), (11.9, 620.0)] {
         let (a, b) = (speed(&two, "plant.speed", t), speed(&one, "servo.speed", t));
@@ -58,7 +63,8 @@ fn the_two_fmu_loop_settles_like_the_single_closed_loop_fmu() {
 #[test]
 fn runs_are_bit_identical() {
     let file = root().join("scenarios/prbs_low.toml");
-    assert_eq!(run(&file).expect("a").rows, run(&file).expect("b").rows);
+    let ((a, _a), (b, _b)) = (run(&file).expect("a"), run(&file).expect("b"));
+    assert_eq!(a.rows().expect("a rows"), b.rows().expect("b rows"));
 }
 
 /// Writes a scenario next to the shipped ones (so FMU paths resolve) and returns its error.
@@ -158,7 +164,7 @@ fn a_failed_criterion_exits_with_status_1_and_shows_its_value() {
 
 #[test]
 fn the_study_scenario_identifies_and_its_criteria_hold() {
-    let finished = run(&root().join("scenarios/study_linear.toml")).expect("study");
+    let (finished, _dir) = run(&root().join("scenarios/study_linear.toml")).expect("study");
     let s = &finished.summary;
     assert_eq!(s.identify.len(), 6);
     assert!(s.passed, "{:?}", s.criteria);

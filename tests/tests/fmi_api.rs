@@ -359,6 +359,27 @@ fn the_fmi2_logger_always_gets_a_percent_s_format_and_categories_are_honoured() 
             .contains("fmi2DoStep(currentCommunicationPoint = 1")
     );
     assert!(entries.iter().all(|e| e.format == "%s"), "{entries:?}");
+    // Categories named with logging on are the only ones on: events stay quiet.
+    assert_eq!(inst.set_debug_logging(true, &[]), 0);
+    assert_eq!(inst.set_debug_logging(true, &["logCalls"]), 0);
+    assert_eq!(inst.set_real("setpoint", 450.0), 0);
+    let before = inst.log().entries().len();
+    for k in 0..200 {
+        assert_eq!(inst.do_step(1.01 + k as f64 * 0.01, 0.01), 0);
+    }
+    let entries = &inst.log().entries()[before..];
+    assert!(
+        entries.iter().all(|e| e.category == "logCalls"),
+        "{entries:?}"
+    );
+    assert_eq!(inst.set_debug_logging(true, &["logEvents"]), 0);
+    assert_eq!(inst.set_real("setpoint", 0.0), 0);
+    let before = inst.log().entries().len();
+    for k in 0..300 {
+        assert_eq!(inst.do_step(3.01 + k as f64 * 0.01, 0.01), 0);
+    }
+    let entries = &inst.log().entries()[before..];
+    assert!(!entries.is_empty() && entries.iter().all(|e| e.category == "logEvents"));
 }
 
 #[test]

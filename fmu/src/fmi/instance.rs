@@ -224,7 +224,7 @@ impl Instance {
         Err(Status::Error)
     }
 
-    /// Sets debug logging: all categories when `categories` is empty, else the ones named.
+    /// Sets debug logging: all categories when `categories` is empty, else only the ones named.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
         if let Err(s) = self.check("SetDebugLogging", allowed::ANY_BUT_FATAL) {
             return s;
@@ -238,9 +238,16 @@ impl Instance {
                 );
             }
         }
+        // FMI: on with no categories enables all, on with some enables *only* those; off
+        // disables the ones named (all when none are).
         for (i, c) in CATEGORIES.iter().enumerate() {
-            if categories.is_empty() || categories.iter().any(|n| n == c) {
+            let named = categories.iter().any(|n| n == c);
+            if categories.is_empty() {
                 self.enabled[i] = on;
+            } else if on {
+                self.enabled[i] = named;
+            } else if named {
+                self.enabled[i] = false;
             }
         }
         Status::Ok

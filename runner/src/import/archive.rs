@@ -1,5 +1,7 @@
 //! Safe unpacking of a `.fmu` into a temporary folder that is removed when dropped: entries
-//! with absolute paths or `..`, links, and entries larger than the limits are refused.
+//! with absolute paths or `..`, links, and entries larger than the limits are refused. The
+//! folder is named `airmotor-fmu-<pid>-...` and registered with [`crate::cleanup`], so a
+//! signal removes it and the first unpack of a later process sweeps those of dead ones.
 
 use super::ImportError;
 use std::fs;
@@ -15,8 +17,38 @@ pub const MAX_TOTAL_BYTES: u64 = 1024 * 1024 * 1024;
 const S_IFLNK: u32 = 0o120000;
 const S_IFMT: u32 = 0o170000;
 
+/// Name prefix of the unpack folders in the temporary folder.
+pub const PREFIX: &str = "airmotor-fmu-";
+
+/// An unpacked FMU's folder: removed when dropped, and on a signal.
+pub struct Unpacked {
+    dir: tempfile::TempDir,
+    _registered: crate::cleanup::Registered,
+}
+
+impl Unpacked {
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+/// Removes the unpack folders that processes no longer alive left in the temporary folder
+/// (once per process); returns what it removed.
+pub fn sweep_stale() -> Vec<std::path::PathBuf> {
+    static SWEPT: std::sync::Once = std::sync::Once::new();
+    let mut removed = Vec::new();
+    SWEPT.call_once(|| {
+        removed = crate::cleanup::sweep(&std::env::temp_dir(), |name| {
+            crate::cleanup::pid_after(name, PREFIX, '-')
+        });
+    });
+    removed
+}
+
 /// Unpacks the archive at `path` into a new temporary folder.
-pub fn unpack(path: &Path) -> Result<tempfile::TempDir, ImportError> {
+pub fn unpack(path: &Path) -> Result<Unpacked, ImportError> {
+    sweep_stale();
     let fail = |message: String| ImportError::Archive {
         path: path.to_owned(),
         message,
@@ -25,9 +57,13 @@ pub fn unpack(path: &Path) -> Result<tempfile::TempDir, ImportError> {
     let mut zip =
         zip::ZipArchive::new(file).map_err(|e| fail(format!("not a zip archive: {e}")))?;
     let dir = tempfile::Builder::new()
-        .prefix("airmotor-fmu-")
+        .prefix(&format!("{PREFIX}{}-", crate::cleanup::pid()))
         .tempdir()
         .map_err(|e| fail(format!("cannot create a temporary folder: {e}")))?;
+    let dir = Unpacked {
+        _registered: crate::cleanup::register(dir.path()),
+        dir,
+    };
     let mut total = 0u64;
     for i in 0..zip.len() {
         let mut entry = zip

@@ -249,6 +249,34 @@ impl Instance {
         self.check(function, code, before)
     }
 
+    /// Turns the FMU's debug logging on or off for `categories` (all when empty):
+    /// `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
+    pub fn set_debug_logging(
+        &mut self,
+        on: bool,
+        categories: &[String],
+    ) -> Result<(), ImportError> {
+        let c: Vec<CString> = categories
+            .iter()
+            .map(|n| CString::new(n.as_str()))
+            .collect::<Result<_, _>>()
+            .map_err(|_| ImportError::Usage("a log category name holds a NUL".into()))?;
+        let pointers: Vec<*const c_char> = c.iter().map(|s| s.as_ptr()).collect();
+        let (h, n, list) = (self.handle, pointers.len(), pointers.as_ptr());
+        match self.api {
+            // SAFETY: a live instance; `list` points at `n` NUL-terminated strings that outlive
+            // the call.
+            Api::Fmi2(f) => self.call("fmi2SetDebugLogging", || unsafe {
+                (f.set_debug_logging)(h, c_int::from(on), n, list)
+            }),
+            // SAFETY: as above.
+            Api::Fmi3(f) => self.call("fmi3SetDebugLogging", || unsafe {
+                (f.set_debug_logging)(h, on, n, list)
+            }),
+        }
+        .map(|_| ())
+    }
+
     /// Records the experiment (FMI 2 setupExperiment; FMI 3 passes it at enterInitializationMode).
     pub fn setup_experiment(
         &mut self,

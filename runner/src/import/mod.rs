@@ -85,11 +85,79 @@ pub enum ImportError {
     Usage(String),
 }
 
+/// Which of an FMU's log categories to turn on (errors arrive whatever this says).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum Logging {
+    /// Logging off.
+    #[default]
+    Off,
+    /// Every category the FMU declares except `logCalls` (one message per FMI call), or all
+    /// when it declares none.
+    Default,
+    /// These categories, by name.
+    Categories(Vec<String>),
+}
+
+impl Logging {
+    /// From `--log[=CATEGORY,...]`: `None` off, an empty text the default set, else the list.
+    pub fn from_flag(flag: Option<&str>) -> Logging {
+        match flag {
+            None => Logging::Off,
+            Some(text) if text.trim().is_empty() => Logging::Default,
+            Some(text) => Logging::Categories(
+                text.split(',')
+                    .map(|c| c.trim().to_owned())
+                    .filter(|c| !c.is_empty())
+                    .collect(),
+            ),
+        }
+    }
+
+    /// The categories to enable on `fmu`, or why one asked for is not the FMU's; `None`
+    /// when logging is off. An empty list means all (the FMI convention).
+    pub fn categories(&self, fmu: &Fmu) -> Result<Option<Vec<String>>, String> {
+        let declared: Vec<&str> = fmu
+            .description
+            .log_categories
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect();
+        match self {
+            Logging::Off => Ok(None),
+            Logging::Default => {
+                let list: Vec<String> = declared
+                    .iter()
+                    .filter(|&&n| n != "logCalls")
+                    .map(|n| (*n).to_owned())
+                    .collect();
+                // An FMU that declares only `logCalls` keeps logging off by default.
+                Ok((declared.is_empty() || !list.is_empty()).then_some(list))
+            }
+            Logging::Categories(list) => {
+                for name in list {
+                    if !declared.contains(&name.as_str()) {
+                        let known = if declared.is_empty() {
+                            "it declares none".to_owned()
+                        } else {
+                            format!("it declares {}", declared.join(", "))
+                        };
+                        return Err(format!(
+                            "--log {name}: {} has no log category `{name}`; {known}",
+                            fmu.path.display()
+                        ));
+                    }
+                }
+                Ok(Some(list.clone()))
+            }
+        }
+    }
+}
+
 /// The library and the folder it was unpacked into, dropped together (library first).
 struct Loaded {
     /// Kept loaded while any instance or function table of it lives.
     _library: Library,
-    _dir: tempfile::TempDir,
+    _dir: archive::Unpacked,
 }
 
 /// Model identifiers of FMUs that may be instantiated only once per process and are.

@@ -168,6 +168,16 @@ pub struct IdentifySpec {
     pub models: Vec<Spanned<String>>,
 }
 
+/// How a scenario is loaded.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    /// The FMUs' log categories to turn on.
+    pub logging: crate::import::Logging,
+    /// Run even a grid of more than [`crate::record::MAX_STEPS`] steps or an estimated CSV
+    /// over [`crate::record::MAX_CSV_BYTES`].
+    pub force: bool,
+}
+
 /// A scenario ready to run: units instantiated, wiring and signals resolved.
 pub struct Scenario {
     /// The scenario file.
@@ -228,6 +238,32 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
         .filter(|(d, c)| *d <= (c.len().max(name.len()) / 3).max(2))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
+}
+
+/// The first value a signal gives on the grid that `port` refuses, said in words with its
+/// time: every communication point is evaluated (signals are pure and cheap), so a stimulus
+/// that would leave an input's declared range is refused before the run, not when it gets there.
+pub(crate) fn first_refused(
+    port: &crate::unit::Port,
+    grid: TimeGrid,
+    signal: &dyn Fn(u64, f64) -> f64,
+) -> Option<String> {
+    if !(grid.step.is_finite()
+        && grid.step > 0.0
+        && grid.start.is_finite()
+        && grid.stop.is_finite())
+        || (port.min.is_none() && port.max.is_none() && port.ty == PortType::Float64)
+    {
+        // A bad grid is refused elsewhere.
+        // For an unbounded Float64 only non-finite values are refused, and the stimuli give
+        // none (their parameters are checked finite when compiled): nothing to scan.
+        return None;
+    }
+    (0..=grid.steps()).find_map(|n| {
+        let t = grid.point(n);
+        port.refuses(signal(n, t))
+            .map(|why| format!("at t = {t} s: {why}"))
+    })
 }
 
 /// Reads and checks a scenario, then imports and instantiates its units.
@@ -301,13 +337,15 @@ impl<'a> Loader<'a> {
         }
     }
 
-    /// A start value from TOML, checked against the variable's type.
+    /// A start value from TOML, checked against the variable's type and its declared range
+    /// (`span` is the name's, `value_span` the value's, for the error's position).
     fn start_value(
         &self,
         unit: &dyn Unit,
         name: &str,
         value: &toml::Value,
         span: std::ops::Range<usize>,
+        value_span: std::ops::Range<usize>,
     ) -> Result<(usize, Value), ScenarioError> {
         let ports = unit.ports();
         let Some(index) = ports.iter().position(|p| p.name == name) else {
@@ -352,6 +390,11 @@ impl<'a> Loader<'a> {
                 ));
             }
         };
+        if let Value::Number(x) = converted
+            && let Some(why) = port.refuses(x)
+        {
+            return Err(self.error(value_span, format!("{}.{name}: {why}", unit.name())));
+        }
         Ok((index, converted))
     }
 
@@ -360,7 +403,7 @@ impl<'a> Loader<'a> {
         self,
         spec: ScenarioFile,
         log: Arc<Log>,
-        logging_on: bool,
+        options: &LoadOptions,
     ) -> Result<Scenario, ScenarioError> {
         let base = self.file.parent().map(Path::to_owned).unwrap_or_default();
         let e = &spec.experiment;
@@ -401,8 +444,8 @@ impl<'a> Loader<'a> {
                     format!("fmu = \"{}\": {err}", u.fmu.get_ref()),
                 )
             })?;
-            let unit =
-                FmuUnit::new(&fmu, u.name.get_ref(), log.clone(), logging_on).map_err(|err| {
+            let unit = FmuUnit::new(&fmu, u.name.get_ref(), log.clone(), &options.logging)
+                .map_err(|err| {
                     self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
                 })?;
             units.push(Box::new(unit));
@@ -418,6 +461,7 @@ impl<'a> Loader<'a> {
                         name.get_ref(),
                         value.get_ref(),
                         name.span(),
+                        value.span(),
                     )?);
                 }
             }
@@ -486,6 +530,9 @@ impl<'a> Loader<'a> {
             }
         }
         let mut drives = Vec::new();
+        // Each stimulus' values are checked against its input's range once the run's size
+        // is known to be acceptable (the check evaluates it at every point).
+        let mut checks = Vec::new();
         for s in &spec.stimuli {
             let mut table = s.get_ref().clone();
             let Some(toml::Value::String(input)) = table.remove("input") else {
@@ -504,6 +551,7 @@ impl<'a> Loader<'a> {
                 .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
             let signal = stimulus::compile(&stimulus, &base, grid.step)
                 .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
+            checks.push((target, s.span(), input, signal.clone()));
             drives.push(Drive {
                 target,
                 signal: Box::new(move |n, t| signal.at(n, t)),
@@ -545,11 +593,32 @@ impl<'a> Loader<'a> {
                     .map_err(|e| self.error(m.span(), e.0))?;
             }
         }
-        if *spec.record.decimation.get_ref() == 0 {
+        let decimation = *spec.record.decimation.get_ref();
+        if decimation == 0 {
             return Err(self.error(
                 spec.record.decimation.span(),
                 "decimation = 0: record every n-th point with n >= 1",
             ));
+        }
+        let steps = grid.steps();
+        let rows = crate::record::rows_recorded(steps, decimation);
+        if let Some(why) = crate::record::too_big(steps, rows, record.len() + 1)
+            && !options.force
+        {
+            let at = self.text.find("[experiment]").unwrap_or(0);
+            return Err(self.error(
+                at..at,
+                format!(
+                    "the run is too big: {why}; pass --force to run it anyway, or raise \
+                     [record] decimation, record fewer variables or shorten the experiment"
+                ),
+            ));
+        }
+        for (target, span, input, signal) in checks {
+            let port = &units[target.unit].ports()[target.port];
+            if let Some(why) = first_refused(port, grid, &|n, t| signal.at(n, t)) {
+                return Err(self.error(span, format!("[[stimulus]] for {input}: {why}")));
+            }
         }
         Ok(Scenario {
             file: self.file.to_owned(),
