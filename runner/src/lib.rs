@@ -2,7 +2,8 @@
 //!
 //! Data flows one way through its stages: [`scenario`] (the file, checked) -> [`unit`]s
 //! (imported FMUs, later the hardware adapter) stepped by the [`master`] -> [`record`]ed
-//! results -> the run's summary ([`run`]). [`import`] is the FMU importer under the units.
+//! results -> the run's stages and summary ([`run`]). [`import`] is the FMU importer under
+//! the units; [`cleanup`] and [`interrupt`] (temporary paths, signals) sit below everything.
 
 pub mod cleanup;
 pub mod criteria;

@@ -59,6 +59,19 @@ impl Scratch {
         self.command(args).output().expect("airmotor")
     }
 
+    /// Starts `airmotor ARGS`, waits until a path starting with `prefix` (relative to the
+    /// scratch folder, `{pid}` replaced by the child's) exists, sends `signal`, and returns
+    /// the output and how long the child took to exit after the signal.
+    fn interrupt(&self, args: &[&str], prefix: &str, signal: i32) -> (Output, Duration) {
+        let child = self
+            .command(args)
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn");
+        let prefix = self.path(&prefix.replace("{pid}", &child.id().to_string()));
+        stop_when_started(child, &prefix, signal)
+    }
+
     /// Names in the scratch folder (not `tmp`), sorted.
     fn names(&self) -> Vec<String> {
         names(self.dir.path())
@@ -406,26 +419,24 @@ fn runs_past_the_size_limits_ask_for_force_and_say_how_big() {
             &format!("{DRIVE}\n[record]\ndecimation = 100\n"),
         ),
     );
-    let child = s
-        .command(&["run", decimated.to_str().expect("path"), "--out", "out"])
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let out = stop_when_started(child, &s.path("out.tmp-"), libc::SIGTERM);
+    let (out, _) = s.interrupt(
+        &["run", decimated.to_str().expect("path"), "--out", "out"],
+        "out.tmp-",
+        libc::SIGTERM,
+    );
     assert_eq!(out.status.code(), Some(143), "{}", stderr(&out));
     // --force starts a run past the limits.
-    let child = s
-        .command(&[
+    let (out, _) = s.interrupt(
+        &[
             "run",
             steps.to_str().expect("path"),
             "--out",
             "out",
             "--force",
-        ])
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let out = stop_when_started(child, &s.path("out.tmp-"), libc::SIGTERM);
+        ],
+        "out.tmp-",
+        libc::SIGTERM,
+    );
     assert_eq!(out.status.code(), Some(143), "{}", stderr(&out));
     let plant = fmu("AirMotor");
     let e = stderr(&s.airmotor(&[
@@ -440,8 +451,8 @@ fn runs_past_the_size_limits_ask_for_force_and_say_how_big() {
 }
 
 /// Waits until a path starting with `prefix` exists, then sends `signal` to the child;
-/// returns its output.
-fn stop_when_started(child: std::process::Child, prefix: &Path, signal: i32) -> Output {
+/// returns its output and how long it took to exit after the signal.
+fn stop_when_started(child: std::process::Child, prefix: &Path, signal: i32) -> (Output, Duration) {
     let (dir, start) = (
         prefix.parent().expect("parent").to_owned(),
         prefix
@@ -463,7 +474,9 @@ fn stop_when_started(child: std::process::Child, prefix: &Path, signal: i32) -> 
     let pid = libc::pid_t::try_from(child.id()).expect("pid");
     // SAFETY: sends a signal to our own child process.
     assert_eq!(unsafe { libc::kill(pid, signal) }, 0);
-    child.wait_with_output().expect("wait")
+    let sent = Instant::now();
+    let out = child.wait_with_output().expect("wait");
+    (out, sent.elapsed())
 }
 
 #[test]
@@ -485,15 +498,17 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
 
     // SIGINT while the master steps (1e7 steps, about a minute): it stops between steps.
     let long = s.write("long.toml", &plant(1.0e4, 1.0e-3, DRIVE));
-    let child = s
-        .command(&["run", long.to_str().expect("path"), "--out", "out"])
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let pid = child.id();
-    let out = stop_when_started(child, &s.path(&format!("out.tmp-{pid}")), libc::SIGINT);
+    let (out, took) = s.interrupt(
+        &["run", long.to_str().expect("path"), "--out", "out"],
+        "out.tmp-{pid}",
+        libc::SIGINT,
+    );
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(130), "{e}");
+    assert!(
+        took < Duration::from_millis(1500),
+        "the master stops between steps: {took:?}"
+    );
     assert_eq!(
         e.trim_end(),
         "interrupted by SIGINT: out keeps its previous results; the interrupted run was discarded"
@@ -521,26 +536,23 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
             "\n[[stimulus]]\ninput = \"plant.valve_command\"\nkind = \"prbs\"\nlevels = [900.0, 1050.0]\nregister = 7\nclock = 5\nseed = 1\n\n[record]\nvariables = [\"plant.valve_command\", \"plant.adc_speed\"]\n\n[[identify]]\nname = \"m\"\ninput = \"plant.valve_command\"\noutput = \"plant.adc_speed\"\nnormalize = true\nmodels = [\"mlp:ny=2,nu=2,hidden=30,train=adam,epochs=1000000,val=0,seed=1\"]\n",
         ),
     );
-    let child = s
-        .command(&["run", slow.to_str().expect("path"), "--out", "out"])
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let pid = child.id();
     // results.csv appears in the staging folder when the simulation is over.
-    let started = Instant::now();
-    let out = stop_when_started(
-        child,
-        &s.path(&format!("out.tmp-{pid}/results.csv")),
+    let (out, took) = s.interrupt(
+        &["run", slow.to_str().expect("path"), "--out", "out"],
+        "out.tmp-{pid}/results.csv",
         libc::SIGTERM,
     );
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(143), "{e}");
+    // The training does not look at the flag: the watcher ends the process after its 2 s.
+    assert!(
+        took >= Duration::from_millis(1900) && took < Duration::from_secs(20),
+        "{took:?}"
+    );
     assert!(
         e.ends_with("interrupted by SIGTERM: out keeps its previous results; the interrupted run was discarded\n"),
         "{e}"
     );
-    assert!(started.elapsed() < Duration::from_secs(50));
     assert_eq!(snapshot(&s.path("out")), before);
     assert_eq!(
         s.names().iter().filter(|n| n.starts_with("out")).count(),
@@ -557,8 +569,8 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
     // simulate: SIGTERM keeps the previous CSV and leaves no `.partial` file.
     std::fs::write(s.path("r.csv"), "previous").expect("write");
     let plant = fmu("AirMotor");
-    let child = s
-        .command(&[
+    let (out, _) = s.interrupt(
+        &[
             "simulate",
             &plant,
             "--stop-time",
@@ -567,11 +579,10 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
             "1e-3",
             "--output-file",
             "r.csv",
-        ])
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let out = stop_when_started(child, &s.path(".r.csv."), libc::SIGTERM);
+        ],
+        ".r.csv.",
+        libc::SIGTERM,
+    );
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(143), "{e}");
     assert_eq!(
