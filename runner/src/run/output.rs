@@ -5,7 +5,8 @@
 //! run's folder becomes `<out>.failed` instead, and the target keeps its previous results.
 //!
 //! The target must be new, empty, or a previous run's folder (it holds `summary.json`):
-//! swapping replaces the whole folder, so a folder of other files is refused.
+//! swapping replaces the whole folder, so a folder of other files is refused. A symbolic
+//! link to a folder is followed: the swap happens where the link points, and the link stays.
 
 use crate::cleanup::{self, Registered};
 use std::path::{Path, PathBuf};
@@ -26,7 +27,10 @@ pub struct OutputError {
 /// A run being written beside its target folder.
 #[derive(Debug)]
 pub struct Staging {
+    /// The folder swapped (a link's target, resolved).
     target: PathBuf,
+    /// The folder as the user named it, for messages.
+    shown: PathBuf,
     folder: PathBuf,
     previous: bool,
     done: bool,
@@ -43,11 +47,17 @@ fn sibling(target: &Path, suffix: &str) -> PathBuf {
 impl Staging {
     /// Checks `target` and starts a fresh folder beside it; staging and swap folders that
     /// dead processes left beside it are removed first.
-    pub fn begin(target: &Path) -> Result<Staging, OutputError> {
+    pub fn begin(given: &Path) -> Result<Staging, OutputError> {
         let fail = |message: String| OutputError {
-            target: target.to_owned(),
+            target: given.to_owned(),
             message,
         };
+        let resolved = match std::fs::symlink_metadata(given) {
+            Ok(m) if m.file_type().is_symlink() => std::fs::canonicalize(given)
+                .map_err(|e| fail(format!("cannot follow the link: {e}")))?,
+            _ => given.to_owned(),
+        };
+        let target = resolved.as_path();
         let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
             return Err(fail(
                 "name a folder of its own (the run replaces the whole folder)".into(),
@@ -90,6 +100,7 @@ impl Staging {
             .map_err(|e| fail(format!("cannot create {}: {e}", folder.display())))?;
         Ok(Staging {
             target: target.to_owned(),
+            shown: given.to_owned(),
             folder,
             previous,
             done: false,
@@ -102,28 +113,33 @@ impl Staging {
         &self.folder
     }
 
-    /// The target folder.
+    /// The target folder as named.
     pub fn target(&self) -> &Path {
-        &self.target
+        &self.shown
     }
 
-    /// Where a failed run goes: `<target>.failed`.
+    /// Where a failed run goes: `<target>.failed` (beside the folder a link points to: a
+    /// rename cannot cross file systems).
     pub fn failed_folder(&self) -> PathBuf {
-        sibling(&self.target, ".failed")
+        if self.shown == self.target {
+            sibling(&self.shown, ".failed")
+        } else {
+            sibling(&self.target, ".failed")
+        }
     }
 
     /// What the target holds while the run is not swapped in, as a clause.
     pub fn kept(&self) -> String {
         if self.previous {
-            format!("{} keeps its previous results", self.target.display())
+            format!("{} keeps its previous results", self.shown.display())
         } else {
-            format!("nothing was written to {}", self.target.display())
+            format!("nothing was written to {}", self.shown.display())
         }
     }
 
     /// Swaps the finished run in; a `<target>.failed` of an earlier run is removed.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        let target = self.target.clone();
+        let target = self.shown.clone();
         let fail = move |message: String| OutputError {
             target: target.clone(),
             message,
@@ -162,7 +178,7 @@ impl Staging {
         cleanup::critical(|| {
             cleanup::remove(&failed);
             std::fs::rename(&self.folder, &failed).map_err(|e| OutputError {
-                target: self.target.clone(),
+                target: self.shown.clone(),
                 message: format!("cannot move the failed run to {}: {e}", failed.display()),
             })?;
             self.done = true;
@@ -258,6 +274,21 @@ mod tests {
         run(&empty, &["summary.json"])
             .commit()
             .expect("empty folder");
+        // A link to a run folder is followed; the link stays a link.
+        let real = root.path().join("real");
+        run(&real, &["summary.json"]).commit().expect("real");
+        let link = root.path().join("link");
+        std::os::unix::fs::symlink(&real, &link).expect("link");
+        run(&link, &["summary.json", "results.csv"])
+            .commit()
+            .expect("through the link");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .expect("link")
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(files(&real), ["results.csv", "summary.json"]);
         // A staging folder of a process that died is swept when the next run starts.
         let stale = root.path().join("empty.tmp-4000000000");
         std::fs::create_dir(&stale).expect("mkdir");
