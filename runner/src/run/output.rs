@@ -28,9 +28,9 @@ pub struct OutputError {
 #[derive(Debug)]
 pub struct Staging {
     /// The folder swapped (a link's target, resolved).
-    target: PathBuf,
+    resolved: PathBuf,
     /// The folder as the user named it, for messages.
-    shown: PathBuf,
+    target: PathBuf,
     folder: PathBuf,
     previous: bool,
     done: bool,
@@ -99,8 +99,8 @@ impl Staging {
         std::fs::create_dir(&folder)
             .map_err(|e| fail(format!("cannot create {}: {e}", folder.display())))?;
         Ok(Staging {
-            target: target.to_owned(),
-            shown: given.to_owned(),
+            resolved: target.to_owned(),
+            target: given.to_owned(),
             folder,
             previous,
             done: false,
@@ -115,48 +115,48 @@ impl Staging {
 
     /// The target folder as named.
     pub fn target(&self) -> &Path {
-        &self.shown
+        &self.target
     }
 
     /// Where a failed run goes: `<target>.failed` (beside the folder a link points to: a
     /// rename cannot cross file systems).
     pub fn failed_folder(&self) -> PathBuf {
-        if self.shown == self.target {
-            sibling(&self.shown, ".failed")
-        } else {
+        if self.target == self.resolved {
             sibling(&self.target, ".failed")
+        } else {
+            sibling(&self.resolved, ".failed")
         }
     }
 
     /// What the target holds while the run is not swapped in, as a clause.
     pub fn kept(&self) -> String {
         if self.previous {
-            format!("{} keeps its previous results", self.shown.display())
+            format!("{} keeps its previous results", self.target.display())
         } else {
-            format!("nothing was written to {}", self.shown.display())
+            format!("nothing was written to {}", self.target.display())
         }
     }
 
     /// Swaps the finished run in; a `<target>.failed` of an earlier run is removed.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        let target = self.shown.clone();
+        let target = self.target.clone();
         let fail = move |message: String| OutputError {
             target: target.clone(),
             message,
         };
-        let old = sibling(&self.target, &format!(".old-{}", cleanup::pid()));
+        let old = sibling(&self.resolved, &format!(".old-{}", cleanup::pid()));
         let _old = cleanup::register(&old);
         cleanup::critical(|| -> Result<(), OutputError> {
-            let had = self.target.exists();
+            let had = self.resolved.exists();
             if had {
                 cleanup::remove(&old);
-                std::fs::rename(&self.target, &old)
+                std::fs::rename(&self.resolved, &old)
                     .map_err(|e| fail(format!("cannot move the previous run aside: {e}")))?;
             }
-            if let Err(e) = std::fs::rename(&self.folder, &self.target) {
+            if let Err(e) = std::fs::rename(&self.folder, &self.resolved) {
                 if had {
                     // Put the previous run back: the target never goes missing.
-                    let _ = std::fs::rename(&old, &self.target);
+                    let _ = std::fs::rename(&old, &self.resolved);
                 }
                 return Err(fail(format!(
                     "cannot move the finished run in from {}: {e}",
@@ -178,7 +178,7 @@ impl Staging {
         cleanup::critical(|| {
             cleanup::remove(&failed);
             std::fs::rename(&self.folder, &failed).map_err(|e| OutputError {
-                target: self.shown.clone(),
+                target: self.target.clone(),
                 message: format!("cannot move the failed run to {}: {e}", failed.display()),
             })?;
             self.done = true;
