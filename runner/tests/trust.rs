@@ -335,6 +335,29 @@ fn bad_values_are_refused_before_anything_runs_with_their_position() {
             "{name}: nothing written"
         );
     }
+    // A wiring the master refuses (a String variable recorded) is refused before the run too.
+    let counter = fmu_host::fixtures::c_fmu("Counter");
+    let file = s.write(
+        "string.toml",
+        &format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"c\"\nfmu = \"{}\"\n\n[record]\nvariables = [\"c.echo\"]\n",
+            counter.display()
+        ),
+    );
+    let out = s.airmotor(&["run", file.to_str().expect("path"), "--out", "out"]);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("`c.echo` is a String variable"), "{e}");
+    assert!(
+        !s.path("out").exists() && !s.path("out.failed").exists(),
+        "{:?}",
+        s.names()
+    );
+    assert!(
+        !s.names().iter().any(|n| n.starts_with("out")),
+        "{:?}",
+        s.names()
+    );
     // The same for simulate: an Int32 start value is not cut to an integer, and a value out
     // of range is refused; the previous CSV stays.
     std::fs::write(s.path("r.csv"), "previous").expect("write");

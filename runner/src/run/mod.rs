@@ -218,6 +218,11 @@ pub fn run_loaded(
             folder: out_dir.to_owned(),
         });
     };
+    if let RunError::Master(MasterError::Plan(_) | MasterError::AlgebraicLoop(_)) = error {
+        // The wiring was refused before anything ran: nothing to keep (the staging folder
+        // goes when it drops).
+        return Err(error);
+    }
     let failed = staging.failed_folder();
     let kept = staging.kept();
     let rows = made.summary.outcome.rows;
