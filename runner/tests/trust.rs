@@ -243,6 +243,18 @@ fn a_failed_run_keeps_the_previous_results_and_puts_its_rows_beside_them() {
     let summary = std::fs::read_to_string(s.path("out/summary.json")).expect("summary");
     assert!(summary.contains("\"passed\": false") && summary.contains("failing.toml"));
 
+    // Criteria see the units' log counts (the C integrator warns on every step).
+    let integrator = fmu_host::fixtures::c_fmu("Integrator");
+    let warns = s.write(
+        "warns.toml",
+        &format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"i\"\nfmu = \"{}\"\nstart = {{ warn = true }}\n\n[[criteria]]\ncheck = \"log.warnings >= 1\"\n",
+            integrator.display()
+        ),
+    );
+    let out = s.airmotor(&["run", warns.to_str().expect("path"), "--out", "warns"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+
     // A folder that is not a run's is never replaced.
     std::fs::create_dir(s.path("mine")).expect("mkdir");
     std::fs::write(s.path("mine/notes.txt"), "mine").expect("write");

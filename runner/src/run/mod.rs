@@ -198,7 +198,6 @@ pub fn run_loaded(
             }
         }
     }
-    made.summary.log = log_counts(&scenario.log);
     interrupted(&staging)?;
     let json_path = staging.folder().join(output::MARKER);
     let io = |path: &Path| {
@@ -263,7 +262,7 @@ fn interrupted(staging: &Staging) -> Result<(), RunError> {
 }
 
 /// The units' log messages counted by status.
-fn log_counts(log: &Log) -> LogCounts {
+pub(crate) fn log_counts(log: &Log) -> LogCounts {
     let records = log.records();
     LogCounts {
         warnings: records

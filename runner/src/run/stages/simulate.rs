@@ -1,6 +1,7 @@
 //! The simulation stage: plans the master over the scenario's units, steps them to the stop
 //! time, streams every recorded row to `results.csv` and keeps in memory only what the
-//! analysis stages read. Rows recorded before a failure are written all the same.
+//! analysis stages read; the units' log messages are counted for the summary (criteria may
+//! check them). Rows recorded before a failure are written all the same.
 
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::CsvSink;
@@ -45,6 +46,7 @@ impl Stage for Simulate {
         let mut tap = Tap::new(&mut sink, &needs, &columns);
         let outcome = plan.run(&mut scenario.units, &scenario.start_values, &mut tap);
         made.kept = tap.kept;
+        made.summary.log = crate::run::log_counts(&scenario.log);
         let (rows, last_time) = (sink.rows(), sink.last_time());
         let outcome = match outcome {
             // Interrupted: the folder is discarded, the partial file with it.
