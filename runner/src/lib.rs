@@ -8,13 +8,16 @@
 pub mod cleanup;
 pub mod criteria;
 pub mod csv;
+pub mod design;
 pub mod identify;
 pub mod import;
 pub mod interrupt;
 pub mod master;
+pub mod params_file;
 pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod simulate;
+pub mod suggest;
 pub mod unit;
 pub mod validate;

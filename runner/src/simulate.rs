@@ -1,9 +1,9 @@
 //! `airmotor simulate` and `airmotor info`: one FMU with fmusim / FMPy semantics: defaults
 //! from the DefaultExperiment, inputs from CSV (continuous ones interpolated linearly,
-//! discrete ones held), start values from `NAME=VALUE`, every output recorded by default.
-//! Options are checked before anything runs; the result file is written under a temporary
-//! name and renamed when complete, and a failed run's rows go to `<name>.failed.<ext>`
-//! beside it, so a good result file is never replaced by a partial one.
+//! discrete ones held), start values from a parameter file and `NAME=VALUE`, every output
+//! recorded by default. Options are checked before anything runs; the result file is written
+//! under a temporary name and renamed when complete, and a failed run's rows go to
+//! `<name>.failed.<ext>` beside it, so a good result file is never replaced by a partial one.
 
 use crate::import::{Fmu, ImportError, Log, Logging};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
@@ -28,8 +28,12 @@ pub struct SimulateOptions {
     pub input_file: Option<PathBuf>,
     /// Result CSV.
     pub output_file: Option<PathBuf>,
-    /// `NAME=VALUE` start values.
+    /// `NAME=VALUE` start values (applied after the parameter file's).
     pub start_values: Vec<String>,
+    /// A parameter file (`airmotor design` writes them).
+    pub parameters_file: Option<PathBuf>,
+    /// Where the file's names live in the FMU (e.g. `controller.`).
+    pub parameters_prefix: Option<String>,
     /// Variables to record.
     pub output_variables: Vec<String>,
     /// The FMU's log categories to turn on.
@@ -53,6 +57,9 @@ pub enum SimulateError {
     /// An option is wrong (said in words).
     #[error("{0}")]
     Option(String),
+    /// The parameter file is wrong.
+    #[error(transparent)]
+    ParameterFile(#[from] crate::params_file::ParameterFileError),
     /// The result file could not be written.
     #[error("{path}: {source}", path = .path.display())]
     Io {
@@ -161,7 +168,19 @@ pub fn simulate(
     let mut units: Vec<Box<dyn Unit>> = vec![Box::new(unit)];
     let unit = units[0].as_ref();
 
-    let mut values = Vec::new();
+    let mut values = match &options.parameters_file {
+        Some(file) => crate::params_file::ParameterFile::read(file)?.start_values(
+            unit,
+            &fmu.description.model_name,
+            options.parameters_prefix.as_deref(),
+        )?,
+        None if options.parameters_prefix.is_some() => {
+            return Err(SimulateError::Option(
+                "--parameters-prefix without --parameters-file: give the file it is for".into(),
+            ));
+        }
+        None => Vec::new(),
+    };
     for text in &options.start_values {
         let (name, value) = text.split_once('=').ok_or_else(|| {
             SimulateError::Option(format!("--start-value {text}: write NAME=VALUE"))

@@ -72,6 +72,8 @@ pub struct Summary {
     pub identify: BTreeMap<String, ModelReport>,
     /// Order-selection tables.
     pub order_selection: Vec<OrderTable>,
+    /// Signal metrics published by criteria with an `id`, by id.
+    pub metrics: BTreeMap<String, serde_json::Value>,
     /// Criteria and their outcome.
     pub criteria: Vec<CriterionResult>,
     /// Whether every criterion passed (false for a failed run).
@@ -116,6 +118,7 @@ impl Summary {
             log: LogCounts::default(),
             identify: BTreeMap::new(),
             order_selection: Vec::new(),
+            metrics: BTreeMap::new(),
             criteria: Vec::new(),
             passed: true,
             failed: None,
