@@ -217,7 +217,7 @@ fn the_nonlinear_study_beats_the_linear_models_reproducibly() {
 
 #[test]
 fn the_anti_windup_example_overshoots_less_with_either_scheme() {
-    let finished = run(&root().join("scenarios/pi_antiwindup.toml")).expect("anti-windup");
+    let (finished, _a) = run(&root().join("scenarios/pi_antiwindup.toml")).expect("anti-windup");
     let s = &finished.summary;
     assert!(s.passed, "{:?}", s.criteria);
     let m = |id: &str| s.metrics[id].as_f64().expect("number");
@@ -226,6 +226,9 @@ fn the_anti_windup_example_overshoots_less_with_either_scheme() {
         assert!(m(id) < 10.0, "{id}: {:?}", s.metrics);
     }
     // The runs are bit-identical from run to run.
-    let again = run(&root().join("scenarios/pi_antiwindup.toml")).expect("again");
-    assert_eq!(finished.rows, again.rows);
+    let (again, _b) = run(&root().join("scenarios/pi_antiwindup.toml")).expect("again");
+    assert_eq!(
+        finished.rows().expect("rows"),
+        again.rows().expect("rows again")
+    );
 }

@@ -314,7 +314,7 @@ fn bad_values_are_refused_before_anything_runs_with_their_position() {
                 0.01,
                 &format!("parameters = {{ inertia = -6.0e-3 }}\n{DRIVE}"),
             ),
-            ":8:26: plant.inertia: -0.006 kg.m2 is below the min 0 kg.m2 declared for `inertia`",
+            ":8:16: plant.inertia: -0.006 kg.m2 is below the min 0 kg.m2 declared for `inertia`",
         ),
         (
             "dac",
