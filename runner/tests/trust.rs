@@ -22,6 +22,15 @@ fn plant(stop: f64, step: f64, extra: &str) -> String {
     )
 }
 
+/// One C test FMU as unit `name` for 1 s at a 0.1 s step, with `extra` appended (keys of
+/// the unit first).
+fn c_unit(fmu: &str, name: &str, extra: &str) -> String {
+    format!(
+        "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"{name}\"\nfmu = \"{}\"\n{extra}",
+        fmu_host::fixtures::c_fmu(fmu).display()
+    )
+}
+
 const DRIVE: &str =
     "\n[[stimulus]]\ninput = \"plant.valve_command\"\nkind = \"constant\"\nvalue = 1000.0\n";
 
@@ -70,6 +79,23 @@ impl Scratch {
             .expect("spawn");
         let prefix = self.path(&prefix.replace("{pid}", &child.id().to_string()));
         stop_when_started(child, &prefix, signal)
+    }
+
+    /// `out` holds `before`, nothing else starting with `out` is beside it (no staging,
+    /// swap or failed folder), and no unpacked FMU stays in the temporary folder.
+    fn assert_untouched(&self, before: &[(String, Vec<u8>)]) {
+        assert_eq!(snapshot(&self.path("out")), before);
+        let beside: Vec<String> = self
+            .names()
+            .into_iter()
+            .filter(|n| n.starts_with("out"))
+            .collect();
+        assert_eq!(beside, ["out"]);
+        assert!(
+            names(&self.path("tmp")).is_empty(),
+            "no unpacked FMU stays: {:?}",
+            names(&self.path("tmp"))
+        );
     }
 
     /// Names in the scratch folder (not `tmp`), sorted.
@@ -138,13 +164,9 @@ fn a_failed_run_keeps_the_previous_results_and_puts_its_rows_beside_them() {
         ),
     );
     // Mid-run: the C counter discards the step at 0.35 s without asking to terminate.
-    let counter = fmu_host::fixtures::c_fmu("Counter");
     let mid_run = s.write(
         "mid_run.toml",
-        &format!(
-            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"c\"\nfmu = \"{}\"\nstart = {{ discard_at = 0.35 }}\n",
-            counter.display()
-        ),
+        &c_unit("Counter", "c", "start = { discard_at = 0.35 }\n"),
     );
     // Identification: the window holds no sample.
     let identify = s.write(
@@ -244,12 +266,12 @@ fn a_failed_run_keeps_the_previous_results_and_puts_its_rows_beside_them() {
     assert!(summary.contains("\"passed\": false") && summary.contains("failing.toml"));
 
     // Criteria see the units' log counts (the C integrator warns on every step).
-    let integrator = fmu_host::fixtures::c_fmu("Integrator");
     let warns = s.write(
         "warns.toml",
-        &format!(
-            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"i\"\nfmu = \"{}\"\nstart = {{ warn = true }}\n\n[[criteria]]\ncheck = \"log.warnings >= 1\"\n",
-            integrator.display()
+        &c_unit(
+            "Integrator",
+            "i",
+            "start = { warn = true }\n\n[[criteria]]\ncheck = \"log.warnings >= 1\"\n",
         ),
     );
     let out = s.airmotor(&["run", warns.to_str().expect("path"), "--out", "warns"]);
@@ -348,13 +370,9 @@ fn bad_values_are_refused_before_anything_runs_with_their_position() {
         );
     }
     // A wiring the master refuses (a String variable recorded) is refused before the run too.
-    let counter = fmu_host::fixtures::c_fmu("Counter");
     let file = s.write(
         "string.toml",
-        &format!(
-            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[unit]]\nname = \"c\"\nfmu = \"{}\"\n\n[record]\nvariables = [\"c.echo\"]\n",
-            counter.display()
-        ),
+        &c_unit("Counter", "c", "\n[record]\nvariables = [\"c.echo\"]\n"),
     );
     let out = s.airmotor(&["run", file.to_str().expect("path"), "--out", "out"]);
     let e = stderr(&out);
@@ -548,18 +566,7 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
         e.trim_end(),
         "interrupted by SIGINT: out keeps its previous results; the interrupted run was discarded"
     );
-    assert_eq!(snapshot(&s.path("out")), before);
-    assert_eq!(
-        s.names().iter().filter(|n| n.starts_with("out")).count(),
-        1,
-        "{:?}",
-        s.names()
-    );
-    assert!(
-        names(&s.path("tmp")).is_empty(),
-        "no unpacked FMU stays: {:?}",
-        names(&s.path("tmp"))
-    );
+    s.assert_untouched(&before);
 
     // SIGTERM during a long identification (the master is done, the watcher steps in after
     // its grace period).
@@ -588,18 +595,7 @@ fn ctrl_c_and_sigterm_leave_nothing_behind_and_say_what_was_kept() {
         e.ends_with("interrupted by SIGTERM: out keeps its previous results; the interrupted run was discarded\n"),
         "{e}"
     );
-    assert_eq!(snapshot(&s.path("out")), before);
-    assert_eq!(
-        s.names().iter().filter(|n| n.starts_with("out")).count(),
-        1,
-        "{:?}",
-        s.names()
-    );
-    assert!(
-        names(&s.path("tmp")).is_empty(),
-        "{:?}",
-        names(&s.path("tmp"))
-    );
+    s.assert_untouched(&before);
 
     // simulate: SIGTERM keeps the previous CSV and leaves no `.partial` file.
     std::fs::write(s.path("r.csv"), "previous").expect("write");

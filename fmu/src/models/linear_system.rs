@@ -117,9 +117,11 @@ mod tests {
         let mut values = LinearSystem::spec().start_values();
         let mut m = LinearSystem::new(&values).expect("valid");
         values[U] = 0.5;
+        let mut events = Vec::new();
         for _ in 0..2000 {
-            m.step(&values, 1e-3, None);
+            m.step(&values, 1e-3, None, &mut events);
         }
+        assert!(events.is_empty());
         m.write_outputs(&mut values);
         assert!((values[Y] - 1.0).abs() < 1e-12);
     }

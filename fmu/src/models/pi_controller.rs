@@ -176,13 +176,22 @@ mod tests {
         let mut values = PiController::spec().start_values();
         let mut m = PiController::new(&values).expect("valid");
         values[SETPOINT] = 1.0;
-        m.step(&values, 1e-3, None);
+        let mut events = Vec::new();
+        m.step(&values, 1e-3, None, &mut events);
         m.write_outputs(&mut values);
         assert_eq!(values[OUTPUT], 0.0, "no sample off the grid");
-        m.step(&values, 1e-3, Some(0));
+        m.step(&values, 1e-3, Some(0), &mut events);
         m.write_outputs(&mut values);
         assert_eq!(values[OUTPUT], 0.05);
         assert_eq!(values[ERROR], 1.0);
+        assert_eq!(events, ["output clamped at output_min/output_max"]);
+        m.step(&values, 1e-3, Some(1), &mut events);
+        assert_eq!(events.len(), 1, "clamping is reported once");
+        values[SETPOINT] = 0.0;
+        m.step(&values, 1e-3, Some(2), &mut events);
+        m.write_outputs(&mut values);
+        assert!(values[OUTPUT].abs() < 0.05, "{}", values[OUTPUT]);
+        assert_eq!(events[1..], ["output back inside output_min/output_max"]);
     }
 
     #[test]
