@@ -11,7 +11,9 @@
 # numpy, scikit-learn) on the same data, and benches/report_narx.py appends its section. Last, the
 # control design: criterion runs design/benches/design.rs, benches/peers_design.py times numpy and
 # python-control on the same designs, and benches/report_design.py writes its section.
-# Needs .venv (created by scripts/test.sh).
+# Then benches/hil.py times the hardware adapter (the real-time loop against the libmodbus
+# server, the FC 23 request beside libmodbus and pymodbus clients, the rig emulator's answers)
+# and writes its section. Needs .venv (created by scripts/test.sh) and Debian's libmodbus-dev.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -55,3 +57,4 @@ cargo bench -p airmotor-design --bench design -- --warm-up-time 1 --measurement-
 .venv/bin/python benches/peers_design.py --json "$TARGET/bench/peers_design.json"
 .venv/bin/python benches/report_design.py --peers "$TARGET/bench/peers_design.json" \
     --criterion "$TARGET/criterion" --since "$SINCE" --criterion-load "$DESIGN_LOAD"
+.venv/bin/python benches/hil.py --airmotor "$TARGET/release/airmotor" --json "$TARGET/bench/hil.json"

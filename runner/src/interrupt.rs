@@ -3,13 +3,14 @@
 //! had started and says what was kept. A watcher thread gives that path a grace period;
 //! if the main thread is busy in a long computation (an identification) or a second signal
 //! arrives, the watcher removes every registered temporary path itself ([`cleanup`]) and
-//! exits. Either way the process exits with 128 + the signal (130, 143) and one line on
+//! exits. A run with devices asks the watcher to wait ([`wait_for_main`]): their link threads
+//! end it on the signal, safely, and its rows are kept. Either way the process exits with 128 + the signal (130, 143) and one line on
 //! stderr saying what was kept.
 //!
 //! [`cleanup`]: crate::cleanup
 
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicI32, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU8, Ordering};
 use std::time::{Duration, Instant};
 
 /// The signal received (0: none yet). The master stops when it is set.
@@ -17,6 +18,16 @@ pub static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
 /// Who ends the process after a signal: 0 nobody yet, 1 the main thread, 2 the watcher.
 static EXITING: AtomicU8 = AtomicU8::new(0);
+
+/// Whether the watcher waits for the main thread however long it takes (until a second
+/// signal): set while devices end the run themselves on a signal.
+static PATIENT: AtomicBool = AtomicBool::new(false);
+
+/// Makes the watcher wait for the main thread after a signal instead of ending the process
+/// after its grace period (a second signal still ends it at once).
+pub fn wait_for_main() {
+    PATIENT.store(true, Ordering::Relaxed);
+}
 
 /// What the process keeps if it is stopped now, as a clause ("out/x keeps its previous results").
 static KEPT: Mutex<String> = Mutex::new(String::new());
@@ -82,7 +93,7 @@ pub fn install(grace: Duration) -> std::io::Result<()> {
             };
             SIGNAL.store(first, Ordering::Relaxed);
             let deadline = Instant::now() + grace;
-            while Instant::now() < deadline {
+            while Instant::now() < deadline || PATIENT.load(Ordering::Relaxed) {
                 if signals.pending().next().is_some() {
                     break;
                 }

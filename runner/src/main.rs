@@ -11,8 +11,8 @@ use airmotor_runner::identify::study::{self, StudyOptions};
 use airmotor_runner::import::{Fmu, Log, Logging};
 use airmotor_runner::interrupt;
 use airmotor_runner::record::write_atomic;
-use airmotor_runner::run::run_scenario_with;
-use airmotor_runner::scenario::LoadOptions;
+use airmotor_runner::run::{RunOptions, run_scenario_with};
+use airmotor_runner::scenario::{HardwareChoice, LoadOptions};
 use airmotor_runner::simulate::{SimulateOptions, simulate};
 use airmotor_runner::validate::predict::Mode;
 use anyhow::{Context, Result};
@@ -20,6 +20,10 @@ use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+
+#[cfg(feature = "hardware")]
+#[path = "cli/rig.rs"]
+mod rig;
 
 /// Import FMI co-simulation FMUs, run scenario files, identify and validate models.
 #[derive(Parser)]
@@ -194,6 +198,103 @@ enum Command {
         /// Run even a grid of more than 1e8 steps or a CSV estimated above 5 GB.
         #[arg(long)]
         force: bool,
+        /// Replace unit UNIT by the device described in DEVICE.toml, at HOST:PORT when given
+        /// (repeatable); the run is then paced in real time at the experiment's step.
+        #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml[@HOST:PORT]")]
+        hardware: Vec<String>,
+        /// Stop the experiment at T s instead of the scenario's stop time (a shortened run).
+        #[arg(long, value_name = "T")]
+        stop_time: Option<f64>,
+        /// Run the devices' link threads SCHED_FIFO with memory locked (where the process may).
+        #[arg(long)]
+        realtime: bool,
+        /// Check the scenario, device files, register maps and connections, and say what a run
+        /// would do; write nothing and talk to no device.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// The rig emulator and the probe (Modbus TCP).
+    #[cfg(feature = "hardware")]
+    Rig {
+        #[command(subcommand)]
+        command: RigCommand,
+    },
+}
+
+#[cfg(feature = "hardware")]
+#[derive(Subcommand)]
+enum RigCommand {
+    /// Serve a plant FMU stepped in real time behind a Modbus TCP server laid out by a device
+    /// file (the same register map the adapter uses).
+    Serve {
+        /// The plant FMU (e.g. target/fmu/fmi3/AirMotor.fmu).
+        #[arg(long)]
+        fmu: PathBuf,
+        /// The device file whose register map to serve.
+        #[arg(long)]
+        device: PathBuf,
+        /// TCP port (0: any free port; the address is printed on the first line).
+        #[arg(long, default_value_t = 5020)]
+        port: u16,
+        /// Address to listen on.
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: String,
+        /// The plant's step in real time, s.
+        #[arg(long, default_value_t = 0.001)]
+        step: f64,
+        /// Stop after this many seconds (default: run until SIGINT / SIGTERM).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// A start value or parameter of the FMU, `NAME=VALUE` (repeatable).
+        #[arg(long = "start-value", value_name = "NAME=VALUE")]
+        start_values: Vec<String>,
+        /// Run the plant's loop SCHED_FIFO with memory locked.
+        #[arg(long)]
+        realtime: bool,
+        /// Print one line per write received (`write holding 0 850`).
+        #[arg(long)]
+        log_writes: bool,
+        /// Fault injection: answer every request after the N-th late by --delay-ms.
+        #[arg(long, value_name = "N")]
+        delay_after: Option<u64>,
+        /// Fault injection: how late, ms.
+        #[arg(long, default_value_t = 0.0)]
+        delay_ms: f64,
+        /// Fault injection: stop answering after N requests.
+        #[arg(long, value_name = "N")]
+        stop_after: Option<u64>,
+        /// Fault injection: close the connection on each request after the N-th.
+        #[arg(long, value_name = "N")]
+        drop_after: Option<u64>,
+        /// Fault injection: answer with --exception-code after N requests.
+        #[arg(long, value_name = "N")]
+        exception_after: Option<u64>,
+        /// Fault injection: the exception code.
+        #[arg(long, default_value_t = 4)]
+        exception_code: u8,
+    },
+    /// Time a device's requests: round trip median / p99 / max over N cycles.
+    Probe {
+        /// HOST:PORT (overrides the device file's connection).
+        address: String,
+        /// The device file.
+        #[arg(long)]
+        device: PathBuf,
+        /// Cycles to time.
+        #[arg(long, default_value_t = 1000)]
+        count: usize,
+        /// Time between cycles, ms (0: back to back).
+        #[arg(long, default_value_t = 0.0)]
+        interval_ms: f64,
+        /// Time the whole cycle, writing the safe values (default: only the reads).
+        #[arg(long)]
+        exchange: bool,
+        /// Per-request timeout, ms.
+        #[arg(long, default_value_t = 100.0)]
+        timeout_ms: f64,
+        /// Write the report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
 }
 
@@ -525,20 +626,104 @@ fn main() -> ExitCode {
         Command::Run {
             scenario,
             out,
+            hardware,
+            stop_time,
+            realtime,
+            dry_run,
             force,
-        } => {
+        } => run(
+            scenario,
+            out.as_deref(),
+            hardware,
+            (*realtime, *dry_run),
+            *stop_time,
+            log.clone(),
+            LoadOptions {
+                logging: logging.clone(),
+                force: *force,
+            },
+        ),
+        #[cfg(feature = "hardware")]
+        Command::Rig { command } => rig::command(command, log.clone()),
+    };
+    if !interrupt::claim_exit() {
+        // The signal watcher is ending the process (and says what was kept).
+        loop {
+            std::thread::park();
+        }
+    }
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(_) if interrupt::requested().is_some() => {
+            // Stopped by a signal: one line saying what was kept.
+            let signal = interrupt::requested().unwrap_or(libc::SIGINT);
+            eprintln!("{}", interrupt::line(signal));
+            ExitCode::from(interrupt::exit_status(signal))
+        }
+        Err(error) => {
+            // One line: the chain of causes, outermost first (a cause an outer message
+            // already ends with is not repeated).
+            let mut text: Vec<String> = Vec::new();
+            for cause in error.chain().map(|e| e.to_string()) {
+                if !text.last().is_some_and(|outer| outer.ends_with(&cause)) {
+                    text.push(cause);
+                }
+            }
+            eprintln!("error: {}", text.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// `airmotor run`.
+fn run(
+    scenario: &Path,
+    out: Option<&Path>,
+    hardware: &[String],
+    (realtime, dry_run): (bool, bool),
+    stop_time: Option<f64>,
+    log: Arc<Log>,
+    load: LoadOptions,
+) -> Result<u8> {
+    let mut choice = HardwareChoice {
+        realtime,
+        ..HardwareChoice::default()
+    };
+    for h in hardware {
+        let (unit, device) = h
+            .split_once('=')
+            .with_context(|| format!("--hardware {h}: write UNIT=DEVICE.toml[@HOST:PORT]"))?;
+        let unit = unit.trim().to_owned();
+        let (device, address) = match device.rsplit_once('@') {
+            Some((d, a)) => (d, Some(a)),
+            None => (device, None),
+        };
+        if let Some(a) = address {
+            choice.addresses.push((unit.clone(), a.trim().to_owned()));
+        }
+        choice.swaps.push((unit, PathBuf::from(device.trim())));
+    }
+    let options = RunOptions {
+        load,
+        hardware: choice,
+        stop_time,
+    };
+    if dry_run {
+        let text = airmotor_runner::run::dry_run(scenario, log, options)
+            .with_context(|| format!("checking {}", scenario.display()))?;
+        print!("{text}");
+        return Ok(0);
+    }
+    {
+        {
             let stem = scenario
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scenario".into());
             let out = out
-                .clone()
+                .map(Path::to_owned)
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            let options = LoadOptions {
-                logging: logging.clone(),
-                force: *force,
-            };
-            run_scenario_with(scenario, &out, log.clone(), &options)
+            run_scenario_with(scenario, &out, log.clone(), options)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;
@@ -551,6 +736,42 @@ fn main() -> ExitCode {
                     );
                     if let Some(t) = &s.outcome.terminated_by {
                         eprintln!("terminated early by {t}");
+                    }
+                    for h in &s.hardware {
+                        let d = &h.details;
+                        eprintln!(
+                            "{} ({}): {} slots, {} missed; lateness median {:.0} us, p99 {:.0} us, max {:.0} us; IO median {:.0} us; {}",
+                            h.unit,
+                            d["address"].as_str().unwrap_or("?"),
+                            d["slots"],
+                            d["misses"],
+                            d["lateness_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["p99"].as_f64().unwrap_or(f64::NAN),
+                            d["lateness_us"]["max"].as_f64().unwrap_or(f64::NAN),
+                            d["io_time_us"]["median"].as_f64().unwrap_or(f64::NAN),
+                            d["realtime"]["mode"].as_str().unwrap_or("?"),
+                        );
+                        let safe = &d["safe_state"];
+                        eprintln!(
+                            "{}: safe values {} ({}), read back {}",
+                            h.unit,
+                            if safe["written"] == true { "written" } else { "NOT confirmed" },
+                            safe["trigger"].as_str().unwrap_or("?"),
+                            match safe["read_back"].as_bool() {
+                                Some(true) => "equal",
+                                Some(false) => "DIFFERENT",
+                                None => "not done",
+                            }
+                        );
+                    }
+                    if let Some(i) = &s.invalid {
+                        eprintln!(
+                            "INVALID run: {} stopped it at t = {}: {}",
+                            i.unit,
+                            i.time.map_or("?".into(), |t| format!("{t}")),
+                            i.reason
+                        );
+                        return stopped_code();
                     }
                     for m in s.identify.values() {
                         eprintln!(
@@ -571,24 +792,14 @@ fn main() -> ExitCode {
                     if s.passed { 0 } else { 1 }
                 })
         }
-    };
-    if !interrupt::claim_exit() {
-        // The signal watcher is ending the process (and says what was kept).
-        loop {
-            std::thread::park();
-        }
     }
-    if let Some(signal) = interrupt::requested() {
-        eprintln!("{}", interrupt::line(signal));
-        return ExitCode::from(interrupt::exit_status(signal));
+}
+
+/// Exit status of a run a device stopped: 128 + the signal for a stop signal, else 1.
+fn stopped_code() -> u8 {
+    #[cfg(feature = "hardware")]
+    if let Some(signal) = airmotor_runner::hardware::stop_signal() {
+        return 128 + signal as u8;
     }
-    match result {
-        Ok(code) => ExitCode::from(code),
-        Err(error) => {
-            // One line: the chain of causes, outermost first.
-            let text: Vec<String> = error.chain().map(|e| e.to_string()).collect();
-            eprintln!("error: {}", text.join(": "));
-            ExitCode::from(2)
-        }
-    }
+    1
 }

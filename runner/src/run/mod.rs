@@ -19,9 +19,11 @@
 //!
 //! A stage that fails ends the run: its error, the rows recorded so far and a summary that
 //! says what failed go to `<out>.failed/`, and `<out>` keeps its previous results. A failed
-//! criterion is not a failure: the run is finished (and `passed` is false). A signal
-//! ([`crate::interrupt`]) stops the master between steps, or the list between stages; the
-//! unfinished folder is then removed and nothing of the run is kept.
+//! criterion is not a failure: the run is finished (and `passed` is false). A run a device
+//! stopped (a fault, or its link thread answering a signal) is finished too, marked invalid:
+//! the stages after the simulation do not run, and its rows are swapped in. Otherwise a
+//! signal ([`crate::interrupt`]) stops the master between steps, or the list between stages;
+//! the unfinished folder is then removed and nothing of the run is kept.
 
 pub mod keep;
 pub mod output;
@@ -29,12 +31,13 @@ pub mod stages;
 pub mod summary;
 
 pub use output::{OutputError, Staging};
-pub use summary::{Failure, LogCounts, Summary, UnitSummary};
+pub use summary::{Failure, Invalid, LogCounts, Summary, UnitSummary};
 
 use crate::import::{Log, Status};
 use crate::master::MasterError;
+use crate::master::Plan;
 use crate::record::write_atomic;
-use crate::scenario::{LoadOptions, Loader, Scenario, ScenarioError};
+use crate::scenario::{HardwareChoice, LoadOptions, Loader, Scenario, ScenarioError, ScenarioFile};
 use keep::Kept;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -143,21 +146,101 @@ impl Finished {
     }
 }
 
-/// Loads, runs and records a scenario into `out_dir` (FMU logging off, size limits on).
-pub fn run_scenario(file: &Path, out_dir: &Path, log: Arc<Log>) -> Result<Finished, RunError> {
-    run_scenario_with(file, out_dir, log, &LoadOptions::default())
+/// How `airmotor run` loads and runs a scenario.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// FMU logging and the size limits.
+    pub load: LoadOptions,
+    /// Units swapped for devices (`--hardware`).
+    pub hardware: HardwareChoice,
+    /// The stop time instead of the scenario's (`--stop-time`).
+    pub stop_time: Option<f64>,
 }
 
-/// Loads a scenario with `options` and runs the standard stages into `out_dir`.
+/// Loads, runs and records a scenario into `out_dir` (FMU logging off, size limits on).
+pub fn run_scenario(file: &Path, out_dir: &Path, log: Arc<Log>) -> Result<Finished, RunError> {
+    run_scenario_with(file, out_dir, log, RunOptions::default())
+}
+
+/// Reads a scenario, with the stop time overridden when given.
+fn read(file: &Path, stop_time: Option<f64>) -> Result<(Loader<'_>, ScenarioFile), RunError> {
+    let (loader, mut spec) = Loader::read(file)?;
+    if let Some(t) = stop_time {
+        spec.experiment.stop = t;
+    }
+    Ok((loader, spec))
+}
+
+/// Loads a scenario with `options` (units swapped for devices, the stop time overridden)
+/// and runs the standard stages into `out_dir`.
 pub fn run_scenario_with(
     file: &Path,
     out_dir: &Path,
     log: Arc<Log>,
-    options: &LoadOptions,
+    options: RunOptions,
 ) -> Result<Finished, RunError> {
-    let (loader, spec) = Loader::read(file)?;
-    let scenario = loader.load(spec, log, options)?;
+    let (loader, spec) = read(file, options.stop_time)?;
+    let scenario = loader
+        .with_hardware(options.hardware)
+        .load(spec, log, &options.load)?;
     run_loaded(scenario, out_dir, &stages::standard())
+}
+
+/// Checks a scenario (its units, device files and register maps against the variables, the
+/// connections and the plan) without running it, writing anything, or talking to a device;
+/// returns what a run would do, in words.
+pub fn dry_run(file: &Path, log: Arc<Log>, options: RunOptions) -> Result<String, RunError> {
+    let (loader, spec) = read(file, options.stop_time)?;
+    let mut scenario = loader
+        .with_hardware(options.hardware)
+        .load(spec, log, &options.load)?;
+    let record: Vec<_> = scenario.record.iter().map(|(_, p)| *p).collect();
+    let drives = std::mem::take(&mut scenario.drives);
+    let plan = Plan::new(
+        &scenario.units,
+        &scenario.connections,
+        drives,
+        &record,
+        *scenario.spec.record.decimation.get_ref(),
+        scenario.grid,
+        scenario.spec.experiment.algorithm,
+    )?;
+    let g = scenario.grid;
+    let mut text = format!(
+        "{}: {} units, {} connections, {} steps of {} s from {} to {}, stepped in the order {}\n",
+        scenario.file.display(),
+        scenario.units.len(),
+        scenario.connections.len(),
+        g.steps(),
+        g.step,
+        g.start,
+        g.stop,
+        plan.order()
+            .iter()
+            .map(|&u| scenario.units[u].name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for (_, description) in &scenario.hardware {
+        text.push_str(description);
+    }
+    for name in &scenario.ignored {
+        text.push_str(&format!("not applied to the device: {name}\n"));
+    }
+    text.push_str(&format!(
+        "records {} columns: {}\n",
+        scenario.record.len(),
+        scenario
+            .record
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    if !scenario.hardware.is_empty() {
+        text.push_str("dry run: nothing was connected to, written or recorded\n");
+    }
+    Ok(text)
 }
 
 /// Runs `stages` on a loaded scenario into a fresh folder and swaps it in as `out_dir`.
@@ -184,6 +267,9 @@ pub fn run_loaded(
         for stage in stages {
             interrupted(&staging)?;
             match stage.run(&mut cx, &mut made) {
+                // A device stopped the run (a fault or a stop signal): the rows so far are
+                // the result, marked invalid; the stages after it do not run on them.
+                Ok(()) if !made.summary.valid => break,
                 Ok(()) => {}
                 Err(RunError::Master(MasterError::Stopped { signal, .. })) => {
                     return Err(RunError::Interrupted {
@@ -198,7 +284,9 @@ pub fn run_loaded(
             }
         }
     }
-    interrupted(&staging)?;
+    if made.summary.valid {
+        interrupted(&staging)?;
+    }
     let json_path = staging.folder().join(output::MARKER);
     let io = |path: &Path| {
         let path = path.to_owned();

@@ -13,12 +13,29 @@ use std::collections::BTreeMap;
 pub struct UnitSummary {
     /// Unit name.
     pub name: String,
-    /// The `.fmu` as written in the scenario.
-    pub fmu: String,
+    /// The `.fmu` as written in the scenario (None for a device).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fmu: Option<String>,
+    /// The device file of a hardware unit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hardware: Option<String>,
     /// `2.0` or `3.0`.
-    pub fmi_version: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fmi_version: Option<String>,
     /// The model's name.
-    pub model_name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_name: Option<String>,
+}
+
+/// Why a run is not valid (a device stopped it).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Invalid {
+    /// The unit that stopped it.
+    pub unit: String,
+    /// Why.
+    pub reason: String,
+    /// Scenario time, s.
+    pub time: Option<f64>,
 }
 
 /// Counts of the units' log messages by status.
@@ -76,8 +93,20 @@ pub struct Summary {
     pub metrics: BTreeMap<String, serde_json::Value>,
     /// Criteria and their outcome.
     pub criteria: Vec<CriterionResult>,
-    /// Whether every criterion passed (false for a failed run).
+    /// Whether every criterion passed (false for a failed or invalid run).
     pub passed: bool,
+    /// False when a device stopped the run (a fault or a stop signal): the rows up to the stop
+    /// are kept, but identification and criteria are not run on them.
+    pub valid: bool,
+    /// Why the run is not valid: the unit, the reason and the scenario time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub invalid: Option<Invalid>,
+    /// The hardware units' timing, requests, faults and safe state.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub hardware: Vec<crate::unit::UnitReport>,
+    /// Parameters and start values of units swapped for devices, not applied.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ignored: Vec<String>,
     /// Set when the run failed: what failed and where its rows are.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failed: Option<Failure>,
@@ -93,15 +122,16 @@ impl Summary {
                 .spec
                 .units
                 .iter()
-                .zip(&scenario.fmus)
-                .map(|(u, f)| UnitSummary {
+                .zip(scenario.fmus.iter().zip(&scenario.devices))
+                .map(|(u, (f, device))| UnitSummary {
                     name: u.name.get_ref().clone(),
-                    fmu: u.fmu.get_ref().clone(),
-                    fmi_version: match f.description.fmi_version {
+                    fmu: f.as_ref().and(u.fmu.as_ref()).map(|p| p.get_ref().clone()),
+                    hardware: device.as_ref().map(|d| d.display().to_string()),
+                    fmi_version: f.as_ref().map(|f| match f.description.fmi_version {
                         model_description::FmiVersion::Fmi2 => "2.0".into(),
                         model_description::FmiVersion::Fmi3 => "3.0".into(),
-                    },
-                    model_name: f.description.model_name.clone(),
+                    }),
+                    model_name: f.as_ref().map(|f| f.description.model_name.clone()),
                 })
                 .collect(),
             experiment: [scenario.grid.start, scenario.grid.stop, scenario.grid.step],
@@ -121,6 +151,10 @@ impl Summary {
             metrics: BTreeMap::new(),
             criteria: Vec::new(),
             passed: true,
+            valid: true,
+            invalid: None,
+            hardware: Vec::new(),
+            ignored: scenario.ignored.clone(),
             failed: None,
         }
     }

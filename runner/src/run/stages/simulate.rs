@@ -1,12 +1,14 @@
 //! The simulation stage: plans the master over the scenario's units, steps them to the stop
 //! time, streams every recorded row to `results.csv` and keeps in memory only what the
 //! analysis stages read; the units' log messages are counted for the summary (criteria may
-//! check them). Rows recorded before a failure are written all the same.
+//! check them), and the units' own reports (a device's timing and safe state) added, with
+//! the run marked invalid when a device stopped it. Rows recorded before a failure are
+//! written all the same.
 
 use crate::master::{MasterError, Plan, RunOutcome};
 use crate::record::CsvSink;
 use crate::run::keep::{Needs, Tap};
-use crate::run::{Artifacts, Context, RunError, Stage};
+use crate::run::{Artifacts, Context, Invalid, RunError, Stage};
 
 /// Steps the units and records.
 pub struct Simulate;
@@ -30,7 +32,16 @@ impl Stage for Simulate {
             scenario.grid,
             scenario.spec.experiment.algorithm,
         )?;
-        plan.stop_when(&crate::interrupt::SIGNAL);
+        if scenario.hardware.is_empty() {
+            plan.stop_when(&crate::interrupt::SIGNAL);
+        } else {
+            // A device's link thread ends the run on Ctrl-C / SIGTERM (after writing the safe
+            // values), and the rows up to there are kept as an invalid run: the master must
+            // not cut it short, nor the signal watcher remove it.
+            #[cfg(feature = "hardware")]
+            crate::hardware::install_stop_handler();
+            crate::interrupt::wait_for_main();
+        }
         made.summary.order = plan
             .order()
             .iter()
@@ -58,6 +69,20 @@ impl Stage for Simulate {
         match outcome {
             Ok(outcome) => {
                 made.summary.outcome = outcome;
+                let reports: Vec<crate::unit::UnitReport> = scenario
+                    .units
+                    .iter_mut()
+                    .filter_map(|u| u.report())
+                    .collect();
+                let invalid = reports.iter().find(|r| !r.valid).map(|r| Invalid {
+                    unit: r.unit.clone(),
+                    reason: r.reason.clone().unwrap_or_default(),
+                    time: r.time,
+                });
+                made.summary.valid = invalid.is_none();
+                made.summary.passed &= invalid.is_none();
+                made.summary.invalid = invalid;
+                made.summary.hardware = reports;
                 Ok(())
             }
             Err(e) => {
