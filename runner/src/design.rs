@@ -8,9 +8,6 @@
 //! [`design_controller`] takes a request and returns the parameters and the report as data,
 //! which is what a scenario's design stage calls.
 
-use crate::identify::data::Dataset;
-use crate::identify::model::{Identified, LinearModel};
-use crate::validate::{Mode, Predictor};
 use airmotor_design::controller::{
     AntiWindup, Design, DesignError, LowRequest, RegionRequest, Request, ScheduleRequest, pole_text,
 };
@@ -23,6 +20,10 @@ use airmotor_fmu::control::controller::ControllerParams;
 use airmotor_fmu::control::feedforward::FF_MAX;
 use airmotor_fmu::control::rst::MAX_DEGREE;
 use airmotor_fmu::params::ParamSet;
+use airmotor_sysid::data::Dataset;
+use airmotor_sysid::data::csv::Csv;
+use airmotor_sysid::model::{Identified, LinearModel};
+use airmotor_sysid::predict::{Mode, Predictor};
 use model_description::ScalarType;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
@@ -364,7 +365,7 @@ fn map_from_csv(
     path: &Path,
     units: &Units,
 ) -> Result<Vec<[f64; 2]>, DesignCliError> {
-    let table = crate::csv::read(path).map_err(|e| DesignCliError(e.to_string()))?;
+    let csv = Csv::open(path).map_err(|e| DesignCliError(e.to_string()))?;
     let need = |v: &Option<String>, key: &str| {
         v.clone().ok_or_else(|| {
             DesignCliError(format!(
@@ -374,13 +375,14 @@ fn map_from_csv(
         })
     };
     let (cu, cs) = (need(&ff.command, "command")?, need(&ff.speed, "speed")?);
-    let u = table
-        .column(&cu)
-        .map_err(|e| DesignCliError(e.to_string()))?;
-    let y = table
-        .column(&cs)
-        .map_err(|e| DesignCliError(e.to_string()))?;
-    let time = table.column("time").ok();
+    let text = |e: airmotor_sysid::data::csv::CsvError| DesignCliError(e.to_string());
+    let mut columns = vec![
+        csv.column(&cu).map_err(text)?,
+        csv.column(&cs).map_err(text)?,
+    ];
+    columns.extend(csv.find("time"));
+    let values = csv.read(&columns).map_err(text)?;
+    let (u, y, time) = (&values[0], &values[1], values.get(2));
     let speed_units = ff.speed_units.unwrap_or(OutputUnits::Rpm);
     Ok((0..u.len())
         .filter(|&i| {

@@ -4,15 +4,13 @@
 //! (imported FMUs, devices through the hardware adapter) stepped by the [`master`] ->
 //! [`record`]ed results -> the run's stages and summary ([`run`]). [`import`] is the FMU
 //! importer under the units; [`cleanup`] and [`interrupt`] (temporary paths, signals) sit
-//! below everything.
+//! below everything; identification and validation are the `airmotor-sysid` crate.
 
 pub mod cleanup;
 pub mod criteria;
-pub mod csv;
 pub mod design;
 #[cfg(feature = "hardware")]
 pub mod hardware;
-pub mod identify;
 pub mod import;
 pub mod interrupt;
 pub mod master;
@@ -23,4 +21,3 @@ pub mod scenario;
 pub mod simulate;
 pub mod suggest;
 pub mod unit;
-pub mod validate;

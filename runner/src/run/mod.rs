@@ -137,11 +137,13 @@ pub struct Finished {
 
 impl Finished {
     /// The recorded rows (time first), read back from the results file.
-    pub fn rows(&self) -> Result<Vec<Vec<f64>>, crate::csv::CsvError> {
-        let table = crate::csv::read(&self.folder.join(&self.summary.results))?;
-        let n = table.columns.first().map_or(0, Vec::len);
+    pub fn rows(&self) -> Result<Vec<Vec<f64>>, airmotor_sysid::data::csv::CsvError> {
+        let csv = airmotor_sysid::data::csv::Csv::open(&self.folder.join(&self.summary.results))?;
+        let all: Vec<usize> = (0..csv.names().len()).collect();
+        let columns = csv.read(&all)?;
+        let n = columns.first().map_or(0, Vec::len);
         Ok((0..n)
-            .map(|i| table.columns.iter().map(|c| c[i]).collect())
+            .map(|i| columns.iter().map(|c| c[i]).collect())
             .collect())
     }
 }

@@ -3,9 +3,9 @@
 //! results), and a failed run says which stage failed and where its rows are.
 
 use crate::criteria::CriterionResult;
-use crate::identify::study::{ModelReport, OrderTable};
 use crate::master::RunOutcome;
 use crate::scenario::Scenario;
+use airmotor_sysid::study::{ModelReport, OrderTable};
 use std::collections::BTreeMap;
 
 /// One unit in the summary.

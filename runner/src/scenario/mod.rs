@@ -743,7 +743,7 @@ impl<'a> Loader<'a> {
                 }
             }
             for m in &identify.models {
-                crate::identify::spec::ModelSpec::parse(m.get_ref())
+                airmotor_sysid::study::spec::ModelSpec::parse(m.get_ref())
                     .map_err(|e| self.error(m.span(), e.0))?;
             }
         }

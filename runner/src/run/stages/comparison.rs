@@ -1,9 +1,9 @@
 //! The comparison stage: when models were identified, `comparison.md` tabulates them side by
 //! side (fits, correlation tests, training time).
 
-use crate::identify::study::{self, ModelReport};
 use crate::record::write_atomic;
 use crate::run::{Artifacts, Context, RunError, Stage};
+use airmotor_sysid::study::{self, ModelReport};
 
 /// Writes `comparison.md`.
 pub struct Comparison;

@@ -1,12 +1,13 @@
 //! The identification stage: each `[[identify]]` section estimates and validates its models
 //! on the kept input and output columns inside its time window (`docs/identification.md`).
 
-use crate::identify::data::Dataset;
-use crate::identify::spec::ModelSpec;
-use crate::identify::study::{self, ModelReport, OrderTable, StudyOptions};
 use crate::run::keep::Kept;
 use crate::run::{Artifacts, Context, RunError, Stage};
 use crate::scenario::IdentifySpec;
+use airmotor_sysid::data::Dataset;
+use airmotor_sysid::study::spec::ModelSpec;
+use airmotor_sysid::study::{self, ModelReport, OrderTable, StudyOptions};
+use airmotor_sysid::util::progress::TerminalProgress;
 
 /// Runs the `[[identify]]` sections.
 pub struct Identify;
@@ -82,12 +83,7 @@ fn identify(
         remove_offset: spec.remove_offset,
         lags: spec.lags,
     };
-    let report = study::run_with(
-        &data,
-        &specs,
-        &options,
-        &mut crate::identify::progress::TerminalProgress::auto(),
-    )
-    .map_err(|e| fail(e.0))?;
+    let report = study::run_with(&data, &specs, &options, &mut TerminalProgress::auto())
+        .map_err(|e| fail(e.0))?;
     Ok((report.models, report.order_selection))
 }
