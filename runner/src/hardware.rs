@@ -36,26 +36,24 @@ pub const TIMING_PORTS: [(&str, &str, &str); 3] = [
 static STOP: AtomicBool = AtomicBool::new(false);
 static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
 
-extern "C" fn on_stop_signal(signal: libc::c_int) {
+fn on_stop_signal(signal: libc::c_int) {
     // Only atomics here: async-signal-safe.
     STOP_SIGNAL.store(signal, Ordering::Relaxed);
     STOP.store(true, Ordering::Relaxed);
 }
 
-/// Installs SIGINT / SIGTERM handlers that raise the stop flag the link threads watch (they
-/// then write the safe values and end the run); returns the flag.
+/// Installs SIGINT / SIGTERM actions that raise the stop flag the link threads watch (they
+/// then write the safe values and end the run); returns the flag. The actions are added to
+/// the process's others (signal-hook's registry), so [`crate::interrupt`] sees the signal too.
 pub fn install_stop_handler() -> &'static AtomicBool {
-    for signal in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: a zeroed sigaction is valid; the handler only stores to atomics, which is
-        // async-signal-safe; SA_RESTART keeps other system calls going.
-        unsafe {
-            let mut action: libc::sigaction = std::mem::zeroed();
-            action.sa_sigaction = on_stop_signal as *const () as libc::sighandler_t;
-            action.sa_flags = libc::SA_RESTART;
-            libc::sigemptyset(&mut action.sa_mask);
-            libc::sigaction(signal, &action, std::ptr::null_mut());
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        for signal in [libc::SIGINT, libc::SIGTERM] {
+            // SAFETY: the action only stores to atomics, which is async-signal-safe.
+            let _ =
+                unsafe { signal_hook::low_level::register(signal, move || on_stop_signal(signal)) };
         }
-    }
+    });
     &STOP
 }
 
@@ -157,6 +155,9 @@ impl HardwareUnit {
                     discrete: s.codec.ty == DataType::Bool,
                     start: s.safe.map(|v| v.to_string()),
                     unit: s.unit.clone(),
+                    // A device clamps commands to its limits rather than refusing them.
+                    min: None,
+                    max: None,
                 });
                 slots.push(if access == Access::Write {
                     Slot::Command(i)
@@ -178,6 +179,8 @@ impl HardwareUnit {
                 discrete: true,
                 start: None,
                 unit: (!unit.is_empty()).then(|| (*unit).into()),
+                min: None,
+                max: None,
             });
             slots.push(slot);
         }

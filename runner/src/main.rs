@@ -1,11 +1,14 @@
 //! `airmotor`: the command line of the runner. Exit status 0 when all went well, 1 when a
-//! criterion failed, 2 for an error (one line on stderr).
+//! criterion failed, 2 for an error (one line on stderr), 130 / 143 when Ctrl-C / SIGTERM
+//! stopped it (one line saying what was kept). A panic is a bug: one line asking for a
+//! report, and status 2.
 
-use airmotor_runner::import::{Fmu, Interface, Log};
+use airmotor_runner::import::{Fmu, Interface, Log, Logging};
+use airmotor_runner::interrupt;
 use airmotor_runner::me::SolverOptions;
 use airmotor_runner::record::write_atomic;
-use airmotor_runner::run::run_scenario_with;
-use airmotor_runner::scenario::HardwareChoice;
+use airmotor_runner::run::{RunOptions, run_scenario_with};
+use airmotor_runner::scenario::{HardwareChoice, LoadOptions};
 use airmotor_runner::simulate::{SimulateOptions, simulate};
 use airmotor_runner::solver::SolverKind;
 use airmotor_sysid::data::from_csv;
@@ -29,9 +32,17 @@ mod rig;
 #[derive(Parser)]
 #[command(name = "airmotor", version, about)]
 struct Cli {
-    /// Print every message the FMUs log as it arrives.
-    #[arg(long, global = true)]
-    log: bool,
+    /// Turn the FMUs' logging on and print their messages as they arrive: `--log` for every
+    /// category an FMU declares but `logCalls`, `--log=logEvents,logCalls` for those.
+    #[arg(
+        long,
+        global = true,
+        value_name = "CATEGORY,...",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = ""
+    )]
+    log: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -87,6 +98,9 @@ enum Command {
         /// Model exchange: largest solver step; Euler's fixed step (default: the communication step).
         #[arg(long)]
         max_step: Option<f64>,
+        /// Run even a grid of more than 1e8 steps or a CSV estimated above 5 GB.
+        #[arg(long)]
+        force: bool,
     },
     /// Identify linear and nonlinear (NARX) models from input/output data in a CSV file, and validate them.
     Identify {
@@ -193,9 +207,13 @@ enum Command {
     Run {
         /// The scenario (TOML).
         scenario: PathBuf,
-        /// Output folder (default: `out/<scenario name>`).
+        /// Output folder (default: `out/<scenario name>`); replaced as a whole when the run
+        /// finishes, left as it was (the run in `<out>.failed`) when it fails.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run even a grid of more than 1e8 steps or a CSV estimated above 5 GB.
+        #[arg(long)]
+        force: bool,
         /// Replace unit UNIT by the device described in DEVICE.toml, at HOST:PORT when given
         /// (repeatable); the run is then paced in real time at the experiment's step.
         #[arg(long = "hardware", value_name = "UNIT=DEVICE.toml[@HOST:PORT]")]
@@ -386,6 +404,33 @@ fn predict(
     Ok(0)
 }
 
+/// Where bugs are reported.
+const REPORT_AT: &str = concat!(env!("CARGO_PKG_REPOSITORY"), "/issues");
+
+/// A panic is a bug: one line saying what failed and where to report it, the temporary
+/// files removed, and status 2 (not Rust's 101 with a backtrace hint).
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "error: internal error: {}{at}; this is a bug in airmotor {}, please report it at {REPORT_AT} with the command you ran",
+            what.replace('\n', " "),
+            env!("CARGO_PKG_VERSION")
+        );
+        airmotor_runner::cleanup::try_remove_all();
+        std::process::exit(2);
+    }));
+}
+
 /// The options of `airmotor design` beside the targets file.
 struct DesignFlags<'a> {
     medium: Option<&'a Path>,
@@ -464,8 +509,19 @@ fn design(
 }
 
 fn main() -> ExitCode {
+    install_panic_hook();
     let cli = Cli::parse();
-    let log = Arc::new(Log::new(cli.log));
+    if let Err(e) = interrupt::install(std::time::Duration::from_secs(2)) {
+        eprintln!("error: cannot install the signal handlers: {e}");
+        return ExitCode::from(2);
+    }
+    // A way for the test suite to reach the panic hook; not in release builds.
+    #[cfg(debug_assertions)]
+    if std::env::var_os("AIRMOTOR_TEST_PANIC").is_some() {
+        panic!("AIRMOTOR_TEST_PANIC is set");
+    }
+    let logging = Logging::from_flag(cli.log.as_deref());
+    let log = Arc::new(Log::new(logging != Logging::Off));
     let result: Result<u8> = match &cli.command {
         Command::Info { fmu } => info(fmu).map(|_| 0),
         Command::Simulate {
@@ -483,6 +539,7 @@ fn main() -> ExitCode {
             solver,
             relative_tolerance,
             max_step,
+            force,
         } => {
             let options = SimulateOptions {
                 interface: *interface,
@@ -500,6 +557,8 @@ fn main() -> ExitCode {
                 output_file: output_file.clone(),
                 start_values: start_values.clone(),
                 output_variables: output_variables.clone(),
+                logging: logging.clone(),
+                force: *force,
             };
             simulate(fmu, &options, log.clone())
                 .map(|outcome| {
@@ -606,6 +665,7 @@ fn main() -> ExitCode {
             stop_time,
             realtime,
             dry_run,
+            force,
         } => run(
             scenario,
             out.as_deref(),
@@ -613,12 +673,28 @@ fn main() -> ExitCode {
             (*realtime, *dry_run),
             *stop_time,
             log.clone(),
+            LoadOptions {
+                logging: logging.clone(),
+                force: *force,
+            },
         ),
         #[cfg(feature = "hardware")]
         Command::Rig { command } => rig::command(command, log.clone()),
     };
+    if !interrupt::claim_exit() {
+        // The signal watcher is ending the process (and says what was kept).
+        loop {
+            std::thread::park();
+        }
+    }
     match result {
         Ok(code) => ExitCode::from(code),
+        Err(_) if interrupt::requested().is_some() => {
+            // Stopped by a signal: one line saying what was kept.
+            let signal = interrupt::requested().unwrap_or(libc::SIGINT);
+            eprintln!("{}", interrupt::line(signal));
+            ExitCode::from(interrupt::exit_status(signal))
+        }
         Err(error) => {
             // One line: the chain of causes, outermost first (a cause an outer message
             // already ends with is not repeated).
@@ -642,6 +718,7 @@ fn run(
     (realtime, dry_run): (bool, bool),
     stop_time: Option<f64>,
     log: Arc<Log>,
+    load: LoadOptions,
 ) -> Result<u8> {
     let mut choice = HardwareChoice {
         realtime,
@@ -661,8 +738,13 @@ fn run(
         }
         choice.swaps.push((unit, PathBuf::from(device.trim())));
     }
+    let options = RunOptions {
+        load,
+        hardware: choice,
+        stop_time,
+    };
     if dry_run {
-        let text = airmotor_runner::run::dry_run(scenario, log, choice, stop_time)
+        let text = airmotor_runner::run::dry_run(scenario, log, options)
             .with_context(|| format!("checking {}", scenario.display()))?;
         print!("{text}");
         return Ok(0);
@@ -676,7 +758,7 @@ fn run(
             let out = out
                 .map(Path::to_owned)
                 .unwrap_or_else(|| PathBuf::from("out").join(stem));
-            run_scenario_with(scenario, &out, log.clone(), choice, stop_time)
+            run_scenario_with(scenario, &out, log.clone(), options)
                 .with_context(|| format!("running {}", scenario.display()))
                 .map(|finished| {
                     let s = &finished.summary;

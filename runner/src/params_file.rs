@@ -157,9 +157,10 @@ impl ParameterFile {
     }
 }
 
-/// The start value `name = value` of `unit`, checked against the variable's causality and
-/// type: one port, or an array variable given as a TOML list of its elements (row-major); an
-/// error names the variable and what would be right.
+/// The start value `name = value` of `unit`, checked against the variable's causality, type
+/// and declared `min`/`max`: one port, or an array variable given as a TOML list of its
+/// elements (row-major), each checked; an error names the variable (or element) and what
+/// would be right.
 pub fn start_value(
     unit: &dyn Unit,
     name: &str,
@@ -222,6 +223,11 @@ pub fn start_value(
                 ));
             }
         };
+        if let Value::Number(x) = converted
+            && let Some(why) = ports[p].refuses(x)
+        {
+            return Err(format!("{}.{}: {why}", unit.name(), ports[p].name));
+        }
         out.push((p, converted));
     }
     Ok(out)

@@ -4,15 +4,22 @@
 //! start values from a parameter file and `NAME=VALUE` (arrays as `x=1 2 3`; FMI 3 structural
 //! parameters applied in Configuration Mode), every output recorded by default (an array as
 //! one column of space-separated elements, as FMPy writes it). Co-simulation where the FMU has
-//! it, else model exchange with the runner's solver (`--interface`, `--solver`).
+//! it, else model exchange with the runner's solver (`--interface`, `--solver`). Options are
+//! checked before anything runs; the result file is written under a temporary name and renamed
+//! when complete, and a failed run's rows go to `<name>.failed.<ext>` beside it, so a good
+//! result file is never replaced by a partial one.
 
-use crate::import::{Fmu, ImportError, Interface, Log, StepOutcome};
+use crate::import::{Fmu, ImportError, Interface, Log, Logging, StepOutcome};
 use crate::input::{InputTable, Series, row_at};
 use crate::master::{Algorithm, Drive, MasterError, Plan, PortRef, TimeGrid};
 use crate::me::{MeStats, SolverOptions};
 use crate::record::CsvSink;
+use crate::scenario::first_refused;
 use crate::suggest::closest;
-use crate::unit::{Direction, FmuUnit, Port, Unit, UnitError, UnitOptions, Value, array_elements};
+use crate::unit::{
+    Direction, FmuUnit, Port, Unit, UnitError, UnitOptions, Value, array_elements,
+    structural_refuses,
+};
 use model_description::FmiVersion;
 use std::cell::Cell;
 use std::fmt::Write;
@@ -45,6 +52,10 @@ pub struct SimulateOptions {
     pub interface: Interface,
     /// The solver for model exchange.
     pub solver: SolverOptions,
+    /// The FMU's log categories to turn on.
+    pub logging: Logging,
+    /// Run even past the size limits of [`crate::record::too_big`].
+    pub force: bool,
 }
 
 /// Why a simulation failed.
@@ -73,6 +84,39 @@ pub enum SimulateError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The run failed after it started: its rows are in `partial`, the result file is as it was.
+    #[error("{error}; the {rows} rows recorded before the failure are in {partial} ({kept})", partial = .partial.display())]
+    Failed {
+        /// What failed (not a `source`: the message already holds it).
+        error: Box<SimulateError>,
+        /// Rows in `partial`.
+        rows: u64,
+        /// `<name>.failed.<ext>`.
+        partial: PathBuf,
+        /// What the result file kept, as a clause.
+        kept: String,
+    },
+    /// A signal stopped the run; nothing of it was kept.
+    #[error("interrupted by {}: {kept}", crate::interrupt::name(*.signal))]
+    Interrupted {
+        /// The signal.
+        signal: i32,
+        /// What was kept, as a clause.
+        kept: String,
+    },
+}
+
+/// Where a failed run's rows go: `<stem>.failed.<ext>` beside `file`.
+pub fn failed_path(file: &Path) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = match file.extension() {
+        Some(ext) => format!("{stem}.failed.{}", ext.to_string_lossy()),
+        None => format!("{stem}.failed"),
+    };
+    file.with_file_name(name)
 }
 
 /// How a simulation ended.
@@ -232,6 +276,11 @@ pub fn simulate(
                         "--start-value {text}: `{name}` is a structural parameter: write a whole number"
                     ))
                 })?;
+                if let Some(why) = structural_refuses(&fmu, name, n) {
+                    return Err(SimulateError::Option(format!(
+                        "--start-value {text}: {why}"
+                    )));
+                }
                 unit_options.structural.push((name.to_owned(), n));
             }
             _ => assignments.push((text, name, value)),
@@ -242,7 +291,13 @@ pub fn simulate(
             "--parameters-prefix without --parameters-file: give the file it is for".into(),
         ));
     }
-    let inner = FmuUnit::with_options(&fmu, fmu.model_identifier(), log, false, &unit_options)?;
+    let inner = FmuUnit::with_options(
+        &fmu,
+        fmu.model_identifier(),
+        log,
+        &options.logging,
+        &unit_options,
+    )?;
     let ports = inner.ports().to_vec();
 
     // The parameter file's values first, then NAME=VALUE.
@@ -259,18 +314,25 @@ pub fn simulate(
         let items = split_values(value, targets.len())
             .map_err(|e| SimulateError::Option(format!("--start-value {text}: {e}")))?;
         for (&p, item) in targets.iter().zip(items) {
-            let parsed = ports[p].ty.parse(item).map_err(|e| {
-                SimulateError::Option(format!(
-                    "--start-value {text}: `{}` is {:?}: {e}",
-                    ports[p].name, ports[p].ty
-                ))
-            })?;
+            let parsed = ports[p]
+                .ty
+                .parse(item)
+                .map_err(|e| SimulateError::Option(format!("--start-value {text}: {e}")))?;
+            if let Value::Number(x) = parsed
+                && let Some(why) = ports[p].refuses(x)
+            {
+                return Err(SimulateError::Option(format!(
+                    "--start-value {text}: {why}"
+                )));
+            }
             values.push((p, parsed));
         }
     }
 
     let mut drives = Vec::new();
     let mut texts = Vec::new();
+    // Input columns checked against their variables' ranges once the size is known to be fine.
+    let mut checks = Vec::new();
     if let Some(file) = &options.input_file {
         let table = InputTable::read(file).map_err(SimulateError::Option)?;
         let times = Rc::new(table.times.clone());
@@ -325,6 +387,8 @@ pub fn simulate(
                 }
             }
             for (s, &p) in series.into_iter().zip(&targets) {
+                let s = Rc::new(s);
+                checks.push((p, column.name.clone(), s.clone()));
                 drives.push(Drive {
                     target: PortRef { unit: 0, port: p },
                     signal: Box::new(move |_, t| s.at(t)),
@@ -364,19 +428,72 @@ pub fn simulate(
         stats: stats.clone(),
     })];
     let mut plan = Plan::new(&units, &[], drives, &refs, 1, grid, Algorithm::GaussSeidel)?;
+    let steps = grid.steps();
+    if let Some(why) = crate::record::too_big(steps, steps + 1, record.len() + 1)
+        && !options.force
+    {
+        return Err(SimulateError::Option(format!(
+            "the run is too big: {why}; pass --force to run it anyway, or record fewer \
+             variables (--output-variable), a longer --step-size or a shorter run"
+        )));
+    }
+    for (p, column, series) in checks {
+        if let Some(why) = first_refused(&ports[p], grid, &|_, t| series.at(t)) {
+            let input = options.input_file.as_deref().unwrap_or(Path::new(""));
+            return Err(SimulateError::Option(format!(
+                "{}: column `{column}`: {why}",
+                input.display()
+            )));
+        }
+    }
+    plan.stop_when(&crate::interrupt::SIGNAL);
     let file = options
         .output_file
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", fmu.model_identifier())));
+    let kept = if file.exists() {
+        format!("{} keeps its previous results", file.display())
+    } else {
+        format!("{} was not written", file.display())
+    };
+    crate::interrupt::set_kept(format!("{kept}; the interrupted run was discarded"));
     let io = |source| SimulateError::Io {
         path: file.clone(),
         source,
     };
-    let mut sink = CsvSink::create_grouped(&file, &names, &widths, false).map_err(io)?;
+    let mut sink = CsvSink::create_grouped(&file, &names, &widths).map_err(io)?;
     let outcome = plan.run(&mut units, &[values], &mut sink);
-    sink.commit().map_err(io)?;
-    let outcome = outcome?;
+    // Freeing the instance logs what an FMI 2 FMU left allocated, before the summary line.
     drop(units);
+    let outcome = match outcome {
+        Ok(outcome) => {
+            sink.commit().map_err(io)?;
+            crate::cleanup::remove(&failed_path(&file));
+            crate::interrupt::set_kept(format!("the results are in {}", file.display()));
+            outcome
+        }
+        Err(MasterError::Stopped { signal, .. }) => {
+            return Err(SimulateError::Interrupted {
+                signal,
+                kept: format!("{kept}; the interrupted run was discarded"),
+            });
+        }
+        Err(e) => {
+            let partial = failed_path(&file);
+            let rows = sink.rows();
+            sink.commit_as(&partial)
+                .map_err(|source| SimulateError::Io {
+                    path: partial.clone(),
+                    source,
+                })?;
+            return Err(SimulateError::Failed {
+                error: Box::new(e.into()),
+                rows,
+                partial,
+                kept,
+            });
+        }
+    };
     Ok(Simulated {
         steps: outcome.steps,
         rows: outcome.rows,

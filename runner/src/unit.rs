@@ -9,7 +9,7 @@
 //! Numeric values cross the master as `f64`: exact for every FMI type except 64-bit integers
 //! beyond 2^53 in magnitude.
 
-use crate::import::{Fmu, ImportError, Instance, Interface, Log, StepOutcome};
+use crate::import::{Fmu, ImportError, Instance, Interface, Log, Logging, StepOutcome};
 use crate::me::{MeDriver, SolverOptions};
 use model_description::{Causality, FmiVersion, ScalarVariable, VariableType};
 use std::sync::Arc;
@@ -102,8 +102,16 @@ impl PortType {
             .integer_range()
             .filter(|(lo, hi)| x.fract() != 0.0 || !(*lo..=*hi).contains(&x))
         {
+            let article = if matches!(
+                self,
+                PortType::Int8 | PortType::Int16 | PortType::Int32 | PortType::Int64
+            ) {
+                "an"
+            } else {
+                "a"
+            };
             return Err(format!(
-                "{x} is not a {self:?} value (a whole number from {lo} to {hi})"
+                "{x} is not {article} {self:?} value (a whole number from {lo} to {hi})"
             ));
         }
         if self == PortType::Float32 && x.is_finite() && x.abs() > f32::MAX as f64 {
@@ -165,6 +173,82 @@ pub struct Port {
     pub start: Option<String>,
     /// Unit of the value, if any.
     pub unit: Option<String>,
+    /// Smallest value the unit accepts (the modelDescription's `min`), if declared.
+    pub min: Option<f64>,
+    /// Largest value the unit accepts (the modelDescription's `max`), if declared.
+    pub max: Option<f64>,
+}
+
+impl Port {
+    /// Why the port cannot take `value`, if it cannot: outside the declared `min`/`max`, not a
+    /// whole number in range for an integer type, not 0/1 for a Boolean, not finite for a
+    /// float, or beyond Float32's range (the checks an FMU's set call makes, made before the
+    /// run instead). An array's element ports carry the array's `min`/`max`.
+    pub fn refuses(&self, value: f64) -> Option<String> {
+        // Called at every grid point of a stimulus: nothing is allocated unless it refuses.
+        let unit = || {
+            self.unit
+                .as_deref()
+                .map(|u| format!(" {u}"))
+                .unwrap_or_default()
+        };
+        match self.ty {
+            PortType::Boolean if value != 0.0 && value != 1.0 => {
+                return Some(format!("{value} is not a Boolean value (true or false)"));
+            }
+            PortType::Float32 | PortType::Float64 if !value.is_finite() => {
+                return Some(format!("{value} is not a finite number"));
+            }
+            PortType::String | PortType::Binary => {
+                return Some(format!(
+                    "{value} is a number; `{}` is a {:?}",
+                    self.name, self.ty
+                ));
+            }
+            ty => {
+                if let Err(why) = ty.check_number(value) {
+                    return Some(why);
+                }
+            }
+        }
+        if let Some(min) = self.min
+            && value < min
+        {
+            let unit = unit();
+            return Some(format!(
+                "{value}{unit} is below the min {min}{unit} declared for `{}`",
+                self.name
+            ));
+        }
+        if let Some(max) = self.max
+            && value > max
+        {
+            let unit = unit();
+            return Some(format!(
+                "{value}{unit} is above the max {max}{unit} declared for `{}`",
+                self.name
+            ));
+        }
+        None
+    }
+}
+
+/// Why the FMI 3 structural parameter `name` of `fmu` cannot take `n`, if it cannot: beyond
+/// its type or its declared `min`/`max` (checked before the unit is created: it sizes arrays).
+pub fn structural_refuses(fmu: &Fmu, name: &str, n: u64) -> Option<String> {
+    let v = fmu.description.variable(name)?;
+    let port = Port {
+        name: v.name.clone(),
+        vr: v.value_reference,
+        ty: port_type(v.ty, true)?,
+        direction: Direction::Parameter,
+        discrete: true,
+        start: v.start.clone(),
+        unit: v.unit.clone(),
+        min: v.min,
+        max: v.max,
+    };
+    port.refuses(n as f64)
 }
 
 /// The element ports of the array variable `name` (`name[1]`, `name[1,2]`, ...) in order.
@@ -384,24 +468,27 @@ fn element_name(name: &str, dims: &[usize], mut k: usize) -> String {
 }
 
 impl FmuUnit {
-    /// Instantiates `fmu` as the unit `name`.
+    /// Instantiates `fmu` as the unit `name`, with the FMU's logging on for the categories
+    /// `logging` asks for (`loggingOn`, then `SetDebugLogging` with the categories).
     pub fn new(
         fmu: &Fmu,
         name: &str,
         log: Arc<Log>,
-        logging_on: bool,
+        logging: &Logging,
     ) -> Result<FmuUnit, UnitError> {
-        FmuUnit::with_options(fmu, name, log, logging_on, &UnitOptions::default())
+        FmuUnit::with_options(fmu, name, log, logging, &UnitOptions::default())
     }
 
-    /// Instantiates `fmu` as the unit `name` with structural parameters and solver options.
+    /// Instantiates `fmu` as the unit `name` with structural parameters and solver options,
+    /// the FMU's logging as for [`FmuUnit::new`].
     pub fn with_options(
         fmu: &Fmu,
         name: &str,
         log: Arc<Log>,
-        logging_on: bool,
+        logging: &Logging,
         options: &UnitOptions,
     ) -> Result<FmuUnit, UnitError> {
+        let categories = logging.categories(fmu).map_err(UnitError::Other)?;
         let d = &fmu.description;
         let fmi3 = d.fmi_version == FmiVersion::Fmi3;
         let mut ports = Vec::new();
@@ -450,6 +537,8 @@ impl FmuUnit {
                         starts.get(k).map(|s| (*s).to_owned())
                     },
                     unit: v.unit.clone(),
+                    min: v.min,
+                    max: v.max,
                 });
             }
         }
@@ -464,7 +553,13 @@ impl FmuUnit {
                 dependencies[p] = deps.clone();
             }
         }
-        let mut instance = fmu.instantiate(name, log, logging_on)?;
+        let mut instance = fmu.instantiate(name, log, categories.is_some())?;
+        if let Some(list) = categories.as_ref().filter(|l| !l.is_empty()) {
+            // Off first, then the list on: FMUs differ on whether naming categories turns
+            // the others off (the standard says only the named ones log).
+            instance.set_debug_logging(false, &[])?;
+            instance.set_debug_logging(true, list)?;
+        }
         if !options.structural.is_empty() {
             apply_structural(fmu, &mut instance, &options.structural)?;
         }

@@ -2,7 +2,7 @@
 //! parameters, and model exchange (state, time and step events, terminate) in both FMI
 //! versions; model-exchange results against their known solutions.
 
-use airmotor_runner::import::{Fmu, Interface, Log};
+use airmotor_runner::import::{Fmu, Interface, Log, Logging};
 use airmotor_runner::me::SolverOptions;
 use airmotor_runner::simulate::{SimulateOptions, Simulated, simulate};
 use airmotor_runner::solver::SolverKind;
@@ -125,7 +125,7 @@ Boolean_input,String_input,Binary_input,Enumeration_input,Float64_array_input\n\
     // Strings and binaries arrive as written (read back through the instance).
     let fmu = Fmu::open(&fixtures::c_fmu("Feedthrough")).expect("open");
     let mut unit =
-        airmotor_runner::unit::FmuUnit::new(&fmu, "ft", Arc::new(Log::new(false)), false)
+        airmotor_runner::unit::FmuUnit::new(&fmu, "ft", Arc::new(Log::new(false)), &Logging::Off)
             .expect("unit");
     use airmotor_runner::unit::Unit;
     let find = |u: &airmotor_runner::unit::FmuUnit, n: &str| {
@@ -205,6 +205,90 @@ fn structural_parameters_size_the_arrays() {
     assert_eq!(header, ["time", "y"]);
     // A = [1 0; 0 1; 2 2], u = (0, 1)
     assert_eq!(rows[3][1], "0 1 2");
+}
+
+#[test]
+fn ranges_are_checked_before_the_run_for_every_type_and_each_array_element() {
+    let dir = tempfile::tempdir().expect("dir");
+    let refused = |path: &Path, options: SimulateOptions| {
+        let out = dir.path().join("o.csv");
+        let e = simulate(
+            path,
+            &SimulateOptions {
+                output_file: Some(out.clone()),
+                ..options
+            },
+            Arc::new(Log::new(false)),
+        )
+        .expect_err("refused")
+        .to_string();
+        assert!(!out.exists(), "nothing written: {e}");
+        e
+    };
+    // simulate: an array element past the array's max, a structural parameter past its max,
+    // an Int8 start value beyond its type.
+    let matrix = fixtures::c_fmu("Matrix");
+    let start = |values: &[&str]| SimulateOptions {
+        start_values: values.iter().map(|v| (*v).to_owned()).collect(),
+        ..Default::default()
+    };
+    let e = refused(&matrix, start(&["A=1 2 3 4 500 6"]));
+    assert!(
+        e.contains("--start-value A=1 2 3 4 500 6: 500 is above the max 100 declared for `A[2,2]`"),
+        "{e}"
+    );
+    let e = refused(&matrix, start(&["m=9"]));
+    assert!(
+        e.contains("--start-value m=9: 9 is above the max 8 declared for `m`"),
+        "{e}"
+    );
+    let e = refused(&fixtures::c_fmu("Feedthrough"), start(&["Int8_input=128"]));
+    assert!(
+        e.contains("128 is not an Int8 value (a whole number from -128 to 127)"),
+        "{e}"
+    );
+    // A scenario: the same checks with the file's position, and a stimulus of an Int16 input
+    // that leaves its type's range during the run is refused before it starts.
+    let scenario = |matrix_keys: &str, rest: &str| {
+        let file = dir.path().join("s.toml");
+        std::fs::write(
+            &file,
+            format!(
+                "[experiment]\nstop = 1.0\nstep = 0.25\n\n[[unit]]\nname = \"m\"\nfmu = \"{}\"\n{matrix_keys}\n\n[[unit]]\nname = \"ft\"\nfmu = \"{}\"\n{rest}",
+                matrix.display(),
+                fixtures::c_fmu("Feedthrough").display()
+            ),
+        )
+        .expect("scenario");
+        let out = dir.path().join("out");
+        let e = match airmotor_runner::run::run_scenario(&file, &out, Arc::new(Log::new(false))) {
+            Ok(_) => panic!("{matrix_keys} {rest}: not refused"),
+            Err(e) => format!("{e:#}"),
+        };
+        assert!(!out.exists(), "nothing written: {e}");
+        assert!(e.contains("s.toml:"), "the file is named: {e}");
+        e
+    };
+    let e = scenario("start = { A = [1.0, 2.0, 3.0, 4.0, 500.0, 6.0] }", "");
+    assert!(
+        e.contains("m.A[2,2]: 500 is above the max 100 declared for `A[2,2]`"),
+        "{e}"
+    );
+    let e = scenario("parameters = { m = 9 }", "");
+    assert!(
+        e.contains(":8:20: m.m: 9 is above the max 8 declared for `m`"),
+        "{e}"
+    );
+    let e = scenario(
+        "",
+        "\n[[stimulus]]\ninput = \"ft.Int16_input\"\nkind = \"ramp\"\nsegments = [[0.0, 0.0], [1.0, 40000.0]]\n",
+    );
+    assert!(
+        e.contains(
+            "[[stimulus]] for ft.Int16_input: at t = 1 s: 40000 is not an Int16 value (a whole number from -32768 to 32767)"
+        ),
+        "{e}"
+    );
 }
 
 fn me(solver: SolverKind, rtol: Option<f64>, max_step: Option<f64>) -> SimulateOptions {

@@ -76,9 +76,14 @@ impl Model for LinearSystem {
         self.system.internal_step()
     }
 
-    fn step(&mut self, values: &[f64], h: f64, _grid_index: Option<u64>) -> Option<&'static str> {
+    fn step(
+        &mut self,
+        values: &[f64],
+        h: f64,
+        _grid_index: Option<u64>,
+        _events: &mut Vec<&'static str>,
+    ) {
         self.system.step(values[U], h);
-        None
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
@@ -112,9 +117,11 @@ mod tests {
         let mut values = LinearSystem::spec().start_values();
         let mut m = LinearSystem::new(&values).expect("valid");
         values[U] = 0.5;
+        let mut events = Vec::new();
         for _ in 0..2000 {
-            m.step(&values, 1e-3, None);
+            m.step(&values, 1e-3, None, &mut events);
         }
+        assert!(events.is_empty());
         m.write_outputs(&mut values);
         assert!((values[Y] - 1.0).abs() < 1e-12);
     }

@@ -37,6 +37,9 @@ pub struct PiController {
     pi: Pi,
     output: f64,
     error: f64,
+    /// Whether the output sits on a limit (for the clamping events).
+    #[serde(default)]
+    clamped: bool,
 }
 
 const SETPOINT: usize = 1;
@@ -109,6 +112,7 @@ impl Model for PiController {
             pi: Pi::new(),
             output: 0.0_f64.clamp(p.output_min, p.output_max),
             error: 0.0,
+            clamped: false,
         })
     }
 
@@ -116,14 +120,28 @@ impl Model for PiController {
         self.config.ts
     }
 
-    fn step(&mut self, values: &[f64], _h: f64, grid_index: Option<u64>) -> Option<&'static str> {
+    fn step(
+        &mut self,
+        values: &[f64],
+        _h: f64,
+        grid_index: Option<u64>,
+        events: &mut Vec<&'static str>,
+    ) {
         if grid_index.is_some() {
             self.error = values[SETPOINT] - values[MEASUREMENT];
             self.output = self
                 .pi
                 .update(&self.config, values[FEED_FORWARD], self.error);
+            let clamped = self.output >= self.config.max || self.output <= self.config.min;
+            if clamped != self.clamped {
+                self.clamped = clamped;
+                events.push(if clamped {
+                    "output clamped at output_min/output_max"
+                } else {
+                    "output back inside output_min/output_max"
+                });
+            }
         }
-        None
     }
 
     fn write_outputs(&self, values: &mut [f64]) {
@@ -160,13 +178,22 @@ mod tests {
         let mut values = PiController::spec().start_values();
         let mut m = PiController::new(&values).expect("valid");
         values[SETPOINT] = 1.0;
-        m.step(&values, 1e-3, None);
+        let mut events = Vec::new();
+        m.step(&values, 1e-3, None, &mut events);
         m.write_outputs(&mut values);
         assert_eq!(values[OUTPUT], 0.0, "no sample off the grid");
-        m.step(&values, 1e-3, Some(0));
+        m.step(&values, 1e-3, Some(0), &mut events);
         m.write_outputs(&mut values);
         assert_eq!(values[OUTPUT], 0.05);
         assert_eq!(values[ERROR], 1.0);
+        assert_eq!(events, ["output clamped at output_min/output_max"]);
+        m.step(&values, 1e-3, Some(1), &mut events);
+        assert_eq!(events.len(), 1, "clamping is reported once");
+        values[SETPOINT] = 0.0;
+        m.step(&values, 1e-3, Some(2), &mut events);
+        m.write_outputs(&mut values);
+        assert!(values[OUTPUT].abs() < 0.05, "{}", values[OUTPUT]);
+        assert_eq!(events[1..], ["output back inside output_min/output_max"]);
     }
 
     #[test]

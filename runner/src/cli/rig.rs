@@ -6,7 +6,7 @@ use airmotor_hardware::device::Device;
 use airmotor_hardware::probe::probe;
 use airmotor_hardware::server::{Image, Injection, Server, emulate};
 use airmotor_runner::hardware::{UnitPlant, install_stop_handler, set_address};
-use airmotor_runner::import::{Fmu, Log};
+use airmotor_runner::import::{Fmu, Log, Logging};
 use airmotor_runner::record::write_atomic;
 use airmotor_runner::unit::{FmuUnit, PortType, Unit, Value};
 use anyhow::{Context, Result, bail};
@@ -147,7 +147,7 @@ fn serve(
 ) -> Result<u8> {
     let device = Device::load(device)?;
     let fmu_file = Fmu::open(fmu).with_context(|| format!("opening {}", fmu.display()))?;
-    let unit = FmuUnit::new(&fmu_file, "plant", log, false)?;
+    let unit = FmuUnit::new(&fmu_file, "plant", log, &Logging::Off)?;
     let values = start_values(&unit, given)?;
     let mut plant = UnitPlant::new(Box::new(unit), &device, &values)
         .map_err(anyhow::Error::msg)

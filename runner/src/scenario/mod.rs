@@ -8,7 +8,7 @@ use crate::import::{Fmu, Interface, Log};
 use crate::master::{Algorithm, Connection, Drive, PortRef, TimeGrid};
 use crate::me::SolverOptions;
 use crate::solver::SolverKind;
-use crate::unit::{Direction, FmuUnit, Unit, UnitOptions, Value};
+use crate::unit::{Direction, FmuUnit, PortType, Unit, UnitOptions, Value, structural_refuses};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -192,6 +192,16 @@ pub struct IdentifySpec {
     pub models: Vec<Spanned<String>>,
 }
 
+/// How a scenario is loaded.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    /// The FMUs' log categories to turn on.
+    pub logging: crate::import::Logging,
+    /// Run even a grid of more than [`crate::record::MAX_STEPS`] steps or an estimated CSV
+    /// over [`crate::record::MAX_CSV_BYTES`].
+    pub force: bool,
+}
+
 /// A scenario ready to run: units instantiated, wiring and signals resolved.
 pub struct Scenario {
     /// The scenario file.
@@ -224,6 +234,32 @@ pub struct Scenario {
 
 pub use crate::suggest::closest;
 use crate::suggest::line_column;
+
+/// The first value a signal gives on the grid that `port` refuses, said in words with its
+/// time: every communication point is evaluated (signals are pure and cheap), so a stimulus
+/// that would leave an input's declared range is refused before the run, not when it gets there.
+pub(crate) fn first_refused(
+    port: &crate::unit::Port,
+    grid: TimeGrid,
+    signal: &dyn Fn(u64, f64) -> f64,
+) -> Option<String> {
+    if !(grid.step.is_finite()
+        && grid.step > 0.0
+        && grid.start.is_finite()
+        && grid.stop.is_finite())
+        || (port.min.is_none() && port.max.is_none() && port.ty == PortType::Float64)
+    {
+        // A bad grid is refused elsewhere.
+        // For an unbounded Float64 only non-finite values are refused, and the stimuli give
+        // none (their parameters are checked finite when compiled): nothing to scan.
+        return None;
+    }
+    (0..=grid.steps()).find_map(|n| {
+        let t = grid.point(n);
+        port.refuses(signal(n, t))
+            .map(|why| format!("at t = {t} s: {why}"))
+    })
+}
 
 /// Devices that take the place of units (`--hardware UNIT=DEVICE.toml[@HOST:PORT]`) and how
 /// they run.
@@ -371,8 +407,9 @@ impl<'a> Loader<'a> {
         }
     }
 
-    /// A start value from TOML, checked against the variable's type: one port, or an array
-    /// variable given as a TOML array of its elements (row-major).
+    /// A start value from TOML, checked against the variable's type and its declared range:
+    /// one port, or an array variable given as a TOML array of its elements (row-major), each
+    /// checked (`span` is where it is written, for the error's position).
     fn start_value(
         &self,
         unit: &dyn Unit,
@@ -422,7 +459,7 @@ impl<'a> Loader<'a> {
         self,
         spec: ScenarioFile,
         log: Arc<Log>,
-        logging_on: bool,
+        options: &LoadOptions,
     ) -> Result<Scenario, ScenarioError> {
         let base = self.file.parent().map(Path::to_owned).unwrap_or_default();
         let e = &spec.experiment;
@@ -547,11 +584,17 @@ impl<'a> Loader<'a> {
                                     ),
                                 )
                             })?;
+                        if let Some(why) = structural_refuses(&fmu, name.get_ref(), n) {
+                            return Err(self.error(
+                                value.span(),
+                                format!("{}.{}: {why}", u.name.get_ref(), name.get_ref()),
+                            ));
+                        }
                         structural.push((name.get_ref().clone(), n));
                     }
                 }
             }
-            let options = UnitOptions {
+            let unit_options = UnitOptions {
                 structural,
                 solver: SolverOptions {
                     solver: e.solver,
@@ -559,11 +602,16 @@ impl<'a> Loader<'a> {
                     max_step: e.max_step,
                 },
             };
-            let unit =
-                FmuUnit::with_options(&fmu, u.name.get_ref(), log.clone(), logging_on, &options)
-                    .map_err(|err| {
-                        self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
-                    })?;
+            let unit = FmuUnit::with_options(
+                &fmu,
+                u.name.get_ref(),
+                log.clone(),
+                &options.logging,
+                &unit_options,
+            )
+            .map_err(|err| {
+                self.error(u.name.span(), format!("unit `{}`: {err}", u.name.get_ref()))
+            })?;
             units.push(Box::new(unit));
             fmus.push(Some(fmu));
             devices.push(None);
@@ -696,6 +744,9 @@ impl<'a> Loader<'a> {
             }
         }
         let mut drives = Vec::new();
+        // Each stimulus' values are checked against its input's range once the run's size
+        // is known to be acceptable (the check evaluates it at every point).
+        let mut checks = Vec::new();
         for s in &spec.stimuli {
             let mut table = s.get_ref().clone();
             let Some(toml::Value::String(input)) = table.remove("input") else {
@@ -714,6 +765,7 @@ impl<'a> Loader<'a> {
                 .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
             let signal = stimulus::compile(&stimulus, &base, grid.step)
                 .map_err(|err| self.error(s.span(), format!("[[stimulus]] for {input}: {err}")))?;
+            checks.push((target, s.span(), input, signal.clone()));
             drives.push(Drive {
                 target,
                 signal: Box::new(move |n, t| signal.at(n, t)),
@@ -764,11 +816,32 @@ impl<'a> Loader<'a> {
                     .map_err(|e| self.error(m.span(), e.0))?;
             }
         }
-        if *spec.record.decimation.get_ref() == 0 {
+        let decimation = *spec.record.decimation.get_ref();
+        if decimation == 0 {
             return Err(self.error(
                 spec.record.decimation.span(),
                 "decimation = 0: record every n-th point with n >= 1",
             ));
+        }
+        let steps = grid.steps();
+        let rows = crate::record::rows_recorded(steps, decimation);
+        if let Some(why) = crate::record::too_big(steps, rows, record.len() + 1)
+            && !options.force
+        {
+            let at = self.text.find("[experiment]").unwrap_or(0);
+            return Err(self.error(
+                at..at,
+                format!(
+                    "the run is too big: {why}; pass --force to run it anyway, or raise \
+                     [record] decimation, record fewer variables or shorten the experiment"
+                ),
+            ));
+        }
+        for (target, span, input, signal) in checks {
+            let port = &units[target.unit].ports()[target.port];
+            if let Some(why) = first_refused(port, grid, &|n, t| signal.at(n, t)) {
+                return Err(self.error(span, format!("[[stimulus]] for {input}: {why}")));
+            }
         }
         Ok(Scenario {
             file: self.file.to_owned(),

@@ -24,7 +24,7 @@
     <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
     <UInt64 name="m" valueReference="1" causality="structuralParameter" variability="fixed" start="2" min="1" max="8"/>
     <UInt64 name="n" valueReference="2" causality="structuralParameter" variability="fixed" start="3" min="1" max="8"/>
-    <Float64 name="A" valueReference="3" causality="parameter" variability="fixed" start="1 2 3 4 5 6">
+    <Float64 name="A" valueReference="3" causality="parameter" variability="fixed" start="1 2 3 4 5 6" min="-100" max="100">
       <Dimension valueReference="1"/>
       <Dimension valueReference="2"/>
     </Float64>
